@@ -1,0 +1,1 @@
+"""Writers and readers of run output (CSV here; USD needs the optional ``pxr``)."""

@@ -1,0 +1,122 @@
+"""Time integration: kick-drift-kick (velocity Verlet) with the time step chosen on the device.
+
+One force evaluation per step. ``clock`` is a float64 array on the device:
+``[t, dt of the step in progress, stable dt for the next step, output target time]``. The host
+sets the target between blocks of steps; every kernel reads dt from the clock, so a block of steps
+runs (and is captured as a CUDA graph) without the host ever seeing dt.
+"""
+
+import warp as wp
+
+from .params import FluidParams, pressure_from_density, sound_speed
+
+T = wp.constant(0)
+DT = wp.constant(1)
+DT_NEXT = wp.constant(2)
+T_TARGET = wp.constant(3)
+
+
+@wp.kernel
+def begin_step(clock: wp.array(dtype=wp.float64), steps: wp.array(dtype=wp.int32)):
+    """Clip the stable dt to the output target and advance the clock to the end of the step.
+
+    A step that reaches the target lands on it exactly; once there, steps have dt = 0 and change
+    nothing, so that a block of steps may overshoot the target harmlessly.
+    """
+    t = clock[T]
+    target = clock[T_TARGET]
+    dt = clock[DT_NEXT]
+    t_new = t + dt
+    if dt >= target - t:
+        dt = wp.max(target - t, wp.float64(0.0))
+        t_new = wp.max(target, t)
+    clock[DT] = dt
+    clock[T] = t_new
+    if dt > wp.float64(0.0):
+        steps[0] = steps[0] + 1
+
+
+@wp.kernel
+def set_target(clock: wp.array(dtype=wp.float64), target: wp.float64):
+    """Set the time at which the next block of steps must stop (an output time)."""
+    clock[T_TARGET] = target
+
+
+@wp.kernel
+def equation_of_state(rho: wp.array(dtype=float), prm: FluidParams, p: wp.array(dtype=float)):
+    """Pressure of particle i from its density."""
+    i = wp.tid()
+    p[i] = pressure_from_density(rho[i], prm)
+
+
+@wp.kernel
+def kick_drift(
+    x_in: wp.array(dtype=wp.vec3),
+    v_in: wp.array(dtype=wp.vec3),
+    rho_in: wp.array(dtype=float),
+    a_in: wp.array(dtype=wp.vec3),
+    drho_in: wp.array(dtype=float),
+    clock: wp.array(dtype=wp.float64),
+    prm: FluidParams,
+    x_out: wp.array(dtype=wp.vec3),
+    v_half: wp.array(dtype=wp.vec3),
+    rho_half: wp.array(dtype=float),
+    v_eval: wp.array(dtype=wp.vec3),
+    rho_eval: wp.array(dtype=float),
+    p: wp.array(dtype=float),
+):
+    """First half kick and full drift of fluid particle i; predicts v and rho at the step's end."""
+    i = wp.tid()
+    dt = float(clock[DT])
+    a = a_in[i]
+    vh = v_in[i] + (0.5 * dt) * a
+    x_out[i] = x_in[i] + dt * vh
+    v_half[i] = vh
+    v_eval[i] = vh + (0.5 * dt) * a
+    rh = rho_in[i] + (0.5 * dt) * drho_in[i]
+    rho_half[i] = rh
+    re = rh + (0.5 * dt) * drho_in[i]
+    rho_eval[i] = re
+    p[i] = pressure_from_density(re, prm)
+
+
+@wp.kernel
+def kick(
+    a: wp.array(dtype=wp.vec3),
+    drho: wp.array(dtype=float),
+    clock: wp.array(dtype=wp.float64),
+    prm: FluidParams,
+    v: wp.array(dtype=wp.vec3),
+    rho: wp.array(dtype=float),
+    maxima: wp.array(dtype=float),
+):
+    """Second half kick of fluid particle i; records the largest signal speed and acceleration."""
+    i = wp.tid()
+    dt = float(clock[DT])
+    vn = v[i] + (0.5 * dt) * a[i]
+    rn = rho[i] + (0.5 * dt) * drho[i]
+    v[i] = vn
+    rho[i] = rn
+    wp.atomic_max(maxima, 0, sound_speed(rn, prm) + wp.length(vn))
+    wp.atomic_max(maxima, 1, wp.length(a[i]))
+
+
+@wp.kernel
+def stable_time_step(
+    maxima: wp.array(dtype=float),
+    prm: FluidParams,
+    cfl: float,
+    dt_max: float,
+    clock: wp.array(dtype=wp.float64),
+):
+    """dt = min(CFL h / (c + |u|), 0.25 sqrt(h / |a|), 0.125 h^2 / nu, dt_max); resets the maxima."""
+    dt = dt_max
+    if maxima[0] > 0.0:
+        dt = wp.min(dt, cfl * prm.h / maxima[0])
+    if maxima[1] > 0.0:
+        dt = wp.min(dt, 0.25 * wp.sqrt(prm.h / maxima[1]))
+    if prm.mu > 0.0:
+        dt = wp.min(dt, 0.125 * prm.h * prm.h * prm.rho0 / prm.mu)
+    clock[DT_NEXT] = wp.float64(dt)
+    maxima[0] = 0.0
+    maxima[1] = 0.0

@@ -1,0 +1,372 @@
+"""Scene descriptions: what to simulate, as host-side NumPy data, before any Warp code runs.
+
+``SceneBuilder`` collects fluid blocks, walls, probes and feature components and checks them;
+``build()`` returns a :class:`Scene` that :func:`warpsph.run` turns into device arrays.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from . import geometry
+from .kernels import kernel_id
+
+
+@dataclass
+class ComponentSpec:
+    """A feature a scene declares (a moving wall, a rigid body, a damping zone...).
+
+    The solver imports ``module`` and calls ``module.<factory>(solver, **kwargs)`` only when a
+    scene holds the spec, so Warp never compiles the kernels of features a scene does not use.
+    """
+
+    module: str
+    """Python module that implements the feature, e.g. ``"warpsph.motion"``."""
+    factory: str
+    """Name of the component class in that module."""
+    kwargs: dict = field(default_factory=dict)
+    """Arguments of the component (NumPy data and plain numbers)."""
+
+
+@dataclass
+class WallGroup:
+    """A named set of wall particles (a tank, a fixed wall, a hull): one row of loads in the output."""
+
+    name: str
+    start: int
+    """First index of the group's particles among the wall particles."""
+    count: int
+    """Number of particles in the group."""
+
+
+@dataclass
+class Scene:
+    """Everything a run needs, in SI units; positions are (n, 3) with z = 0 in 2D."""
+
+    dim: int
+    dx: float
+    h: float
+    kernel: int
+    rho0: float
+    c0: float
+    eos: str
+    gamma: float
+    mu: float
+    delta: float
+    alpha_av: float
+    gravity: np.ndarray
+    boundary: str
+    fluid_x: np.ndarray
+    fluid_v: np.ndarray
+    fluid_rho: np.ndarray
+    fluid_mass: np.ndarray
+    wall_x: np.ndarray
+    wall_mass: np.ndarray
+    wall_groups: list[WallGroup]
+    domain: tuple[np.ndarray, np.ndarray]
+    pressure_probes: dict[str, np.ndarray] = field(default_factory=dict)
+    elevation_probes: dict[str, float] = field(default_factory=dict)
+    extent_probes: dict[str, tuple] = field(default_factory=dict)
+    components: list[ComponentSpec] = field(default_factory=list)
+    width: float = 1.0
+    """Depth (m) of a 2D scene, used only where a scene reports loads for its width."""
+    name: str = "scene"
+    params: dict[str, Any] = field(default_factory=dict)
+    """The scene's own parameters, recorded in outputs."""
+
+    @property
+    def n_fluid(self) -> int:
+        return len(self.fluid_x)
+
+    @property
+    def n_wall(self) -> int:
+        return len(self.wall_x)
+
+    @property
+    def n_particles(self) -> int:
+        return self.n_fluid + self.n_wall
+
+    def replace(self, **changes) -> "Scene":
+        return dataclasses.replace(self, **changes)
+
+
+def _vec(p, dim, what):
+    a = np.asarray(p, dtype=float).ravel()
+    if a.shape != (dim,):
+        raise ValueError(f"{what}={p!r} must have {dim} coordinates in a {dim}D scene")
+    if not np.all(np.isfinite(a)):
+        raise ValueError(f"{what}={p!r} must be finite")
+    return a
+
+
+def _pad3(pts: np.ndarray) -> np.ndarray:
+    out = np.zeros((len(pts), 3))
+    out[:, : pts.shape[1]] = pts
+    return out
+
+
+class SceneBuilder:
+    """Builds a :class:`Scene` from fluid blocks, walls and probes.
+
+    Args:
+        dim: 2 or 3.
+        dx: initial particle spacing (m).
+        h_factor: smoothing length h = h_factor * dx (1.0 to 2.0).
+        kernel: "cubic_spline" (the paper's M4) or "wendland_c2".
+        rho0: reference density (kg/m^3).
+        c0: numerical speed of sound (m/s); by default ``c0_factor`` times ``v_max``.
+        v_max: the largest speed expected (m/s); by default 2 sqrt(g H) of the tallest fluid block,
+            the front speed of a dam break from that height.
+        c0_factor: c0 / v_max when c0 is not given (at least 10 keeps density errors near 1 %).
+        eos: "linear" (paper eq. 10) or "tait" (gamma = 7).
+        mu: dynamic viscosity of the Morris term (Pa s).
+        delta: delta-SPH density diffusion coefficient (0: off, the paper's scheme).
+        alpha: Monaghan artificial viscosity coefficient (0: off, the paper's scheme).
+        gravity: magnitude of g (m/s^2), acting along -y.
+        boundary: "adami" (generalised wall boundary, default) or "dynamic" (dynamic boundary particles).
+        wall_layers: number of wall particle layers of box walls (default: enough for 2h).
+    """
+
+    def __init__(
+        self,
+        dim: int = 2,
+        dx: float = 0.01,
+        *,
+        h_factor: float = 1.3,
+        kernel: str = "cubic_spline",
+        rho0: float = 1000.0,
+        c0: float | None = None,
+        v_max: float | None = None,
+        c0_factor: float = 10.0,
+        eos: str = "linear",
+        gamma: float = 7.0,
+        mu: float = 1.0e-3,
+        delta: float = 0.1,
+        alpha: float = 0.01,
+        gravity: float = 9.81,
+        boundary: str = "adami",
+        wall_layers: int | None = None,
+    ):
+        if dim not in (2, 3):
+            raise ValueError(f"dim={dim} must be 2 or 3")
+        if not (isinstance(dx, (int, float)) and math.isfinite(dx) and dx > 0):
+            raise ValueError(f"dx={dx!r} must be a positive particle spacing in metres")
+        if not (1.0 <= h_factor <= 2.0):
+            raise ValueError(f"h_factor={h_factor} must lie in 1.0..2.0 (h/dx; 1.2 to 1.3 is usual)")
+        kernel_id(kernel)
+        if eos not in ("linear", "tait"):
+            raise ValueError(f"eos={eos!r} must be 'linear' or 'tait'")
+        if boundary not in ("adami", "dynamic"):
+            raise ValueError(f"boundary={boundary!r} must be 'adami' or 'dynamic'")
+        for name, val in (("rho0", rho0), ("c0_factor", c0_factor), ("gamma", gamma)):
+            if not val > 0:
+                raise ValueError(f"{name}={val} must be positive")
+        if c0 is not None and not c0 > 0:
+            raise ValueError(f"c0={c0} must be a positive speed of sound (m/s)")
+        if v_max is not None and not v_max > 0:
+            raise ValueError(f"v_max={v_max} must be a positive speed (m/s)")
+        for name, val in (("mu", mu), ("delta", delta), ("alpha", alpha), ("gravity", gravity)):
+            if not val >= 0:
+                raise ValueError(f"{name}={val} must not be negative")
+        self.dim = dim
+        self.dx = float(dx)
+        self.h = h_factor * self.dx
+        self.kernel = kernel
+        self.rho0 = float(rho0)
+        self.c0 = c0
+        self.v_max = v_max
+        self.c0_factor = c0_factor
+        self.eos = eos
+        self.gamma = gamma
+        self.mu = mu
+        self.delta = delta
+        self.alpha = alpha
+        self.g = float(gravity)
+        self.boundary = boundary
+        self.wall_layers = wall_layers or int(math.ceil(2.0 * self.h / self.dx))
+        self._fluid: list[tuple[np.ndarray, np.ndarray, float]] = []  # positions, volumes, surface
+        self._walls: list[tuple[str, np.ndarray, np.ndarray]] = []
+        self._box_walls: list[tuple[np.ndarray, np.ndarray]] = []
+        self._wall_kinds: list[str] = []
+        self.pressure_probes: dict[str, np.ndarray] = {}
+        self.elevation_probes: dict[str, float] = {}
+        self.extent_probes: dict[str, tuple] = {}
+        self.components: list[ComponentSpec] = []
+        self.name = "scene"
+        self.params: dict[str, Any] = {}
+        self.width = 1.0
+
+    # -- fluid ---------------------------------------------------------------------------------
+    def add_fluid_box(self, lo, hi, *, surface: float | None = None):
+        """Fill the box ``lo``-``hi`` with fluid at rest, in hydrostatic balance.
+
+        ``surface`` is the height (m) of the free surface above this block, by default its top.
+        """
+        lo = _vec(lo, self.dim, "lo")
+        hi = _vec(hi, self.dim, "hi")
+        if np.any(hi - lo < self.dx):
+            raise ValueError(f"fluid box lo={lo.tolist()} hi={hi.tolist()} must be at least dx={self.dx} on every side")
+        pts, vol = geometry.fluid_box(lo, hi, self.dx)
+        self._fluid.append((pts, vol, hi[1] if surface is None else float(surface)))
+        return self
+
+    # -- walls ---------------------------------------------------------------------------------
+    def add_walls(self, *, box=None, polyline=None, thickness: float | None = None, side: str = "right",
+                  open_top: bool = False, name: str = "walls"):
+        """Fixed walls of boundary particles.
+
+        ``box=(lo, hi)``: the box is the wet inner face; layers grow outwards (``open_top`` leaves
+        out the lid). ``polyline=[...]`` (2D): the line is the wet face and the layers grow on
+        ``side`` of the direction of travel (see :mod:`warpsph.geometry`), ``thickness`` deep
+        (default: the layers of box walls).
+        """
+        pts, vol = self._wall_particles(box=box, polyline=polyline, thickness=thickness, side=side,
+                                        open_top=open_top)
+        if box is not None:
+            self._box_walls.append((_vec(box[0], self.dim, "box lo"), _vec(box[1], self.dim, "box hi")))
+        self._wall_kinds.append("box" if box is not None else "polyline")
+        self._walls.append((name, pts, vol))
+        return self
+
+    def _wall_particles(self, *, box=None, polyline=None, thickness=None, side="right", open_top=False):
+        if (box is None) == (polyline is None):
+            raise ValueError("give exactly one of box=(lo, hi) or polyline=[...]")
+        if thickness is not None and not thickness > 0:
+            raise ValueError(f"thickness={thickness} must be a positive wall thickness in metres")
+        if box is not None:
+            lo = _vec(box[0], self.dim, "box lo")
+            hi = _vec(box[1], self.dim, "box hi")
+            if np.any(hi <= lo):
+                raise ValueError(f"box lo={lo.tolist()} must lie below hi={hi.tolist()} on every axis")
+            layers = self.wall_layers if thickness is None else max(1, int(round(thickness / self.dx)))
+            return geometry.box_walls(lo, hi, self.dx, layers, open_top=open_top)
+        if self.dim != 2:
+            raise ValueError("polyline walls are 2D only; use box walls in 3D")
+        thick = self.wall_layers * self.dx if thickness is None else thickness
+        return geometry.polyline_walls(polyline, self.dx, thick, side)
+
+    def add_wall_group(self, name: str, positions, volumes):
+        """Wall particles made elsewhere (used by scenes and feature modules)."""
+        pts = np.asarray(positions, dtype=float)
+        self._walls.append((name, pts, np.asarray(volumes, dtype=float)))
+        self._wall_kinds.append("polyline")
+        return self
+
+    def add_component(self, spec: ComponentSpec):
+        """Declare a feature the solver must run (see :class:`ComponentSpec`)."""
+        self.components.append(spec)
+        return self
+
+    # -- probes --------------------------------------------------------------------------------
+    def add_pressure_probe(self, name: str, point):
+        """Pressure (Pa) interpolated at ``point`` from fluid and wall particles; series ``name``."""
+        self._check_name(name)
+        self.pressure_probes[name] = _vec(point, self.dim, "point")
+        return self
+
+    def add_elevation_probe(self, name: str, x: float):
+        """Height (m) of the free surface above the vertical line at ``x``; series ``name``."""
+        self._check_name(name)
+        if self.dim != 2:
+            raise ValueError("elevation probes are 2D only")
+        self.elevation_probes[name] = float(x)
+        return self
+
+    def add_extent_probe(self, name: str, axis: int = 0, *, lo=None, hi=None):
+        """Farthest fluid position along ``axis`` (m) among the fluid inside the box ``lo``-``hi``.
+
+        Half a particle spacing is added, so that a block at rest reports its face. Series ``name``.
+        """
+        self._check_name(name)
+        if axis not in range(self.dim):
+            raise ValueError(f"axis={axis} must be one of 0..{self.dim - 1}")
+        big = 3.0e38
+        lo3 = np.full(3, -big)
+        hi3 = np.full(3, big)
+        if lo is not None:
+            lo3[: self.dim] = _vec(lo, self.dim, "lo")
+        if hi is not None:
+            hi3[: self.dim] = _vec(hi, self.dim, "hi")
+        self.extent_probes[name] = (int(axis), lo3, hi3)
+        return self
+
+    def _check_name(self, name):
+        if not isinstance(name, str) or not name:
+            raise ValueError(f"probe name {name!r} must be a non-empty string")
+        if name in self.pressure_probes or name in self.elevation_probes or name in self.extent_probes:
+            raise ValueError(f"a probe named {name!r} exists already")
+
+    # -- build ---------------------------------------------------------------------------------
+    def build(self) -> Scene:
+        """Check the scene and return it."""
+        if not self._fluid:
+            raise ValueError("the scene has no fluid: call add_fluid_box(lo, hi) first")
+        if not self._walls:
+            raise ValueError("the scene has no walls: call add_walls(box=...) or add_walls(polyline=...)")
+        fx = np.concatenate([f[0] for f in self._fluid])
+        fvol = np.concatenate([f[1] for f in self._fluid])
+        depth = np.concatenate([f[2] - f[0][:, 1] for f in self._fluid])
+        wx = np.concatenate([w[1] for w in self._walls])
+        wvol = np.concatenate([w[2] for w in self._walls])
+        groups, start = [], 0
+        for name, pts, _ in self._walls:
+            groups.append(WallGroup(name, start, len(pts)))
+            start += len(pts)
+        self._check_fluid_in_walls(fx, wx)
+
+        height = float(max(f[2] - f[0][:, 1].min() + 0.5 * self.dx for f in self._fluid))
+        v_max = self.v_max or 2.0 * math.sqrt(self.g * max(height, self.dx))
+        c0 = float(self.c0 or self.c0_factor * v_max)
+        # hydrostatic start: p = rho0 g (surface - y), density from the inverse equation of state
+        p = self.rho0 * self.g * np.clip(depth, 0.0, None)
+        if self.eos == "linear":
+            rho = self.rho0 + p / c0**2
+        else:
+            b = self.rho0 * c0**2 / self.gamma
+            rho = self.rho0 * (p / b + 1.0) ** (1.0 / self.gamma)
+        lo = np.minimum(fx.min(axis=0), wx.min(axis=0))
+        hi = np.maximum(fx.max(axis=0), wx.max(axis=0))
+        g = np.zeros(3)
+        g[1] = -self.g
+        scene = Scene(
+            dim=self.dim, dx=self.dx, h=self.h, kernel=kernel_id(self.kernel), rho0=self.rho0, c0=c0,
+            eos=self.eos, gamma=self.gamma, mu=self.mu, delta=self.delta, alpha_av=self.alpha,
+            gravity=g, boundary=self.boundary,
+            fluid_x=_pad3(fx), fluid_v=np.zeros((len(fx), 3)), fluid_rho=rho,
+            fluid_mass=self.rho0 * fvol, wall_x=_pad3(wx), wall_mass=self.rho0 * wvol,
+            wall_groups=groups, domain=(_pad3(lo[None])[0], _pad3(hi[None])[0]),
+            pressure_probes={k: _pad3(v[None])[0] for k, v in self.pressure_probes.items()},
+            elevation_probes=dict(self.elevation_probes), extent_probes=dict(self.extent_probes),
+            components=list(self.components), width=self.width, name=self.name, params=dict(self.params),
+        )
+        return scene
+
+    def _check_fluid_in_walls(self, fx, wx):
+        # every fluid particle must keep dx from every wall particle (a lattice sits exactly dx away)
+        from scipy.spatial import cKDTree
+
+        tree = cKDTree(wx)
+        dist, idx = tree.query(fx, k=1)
+        bad = np.flatnonzero(dist < 0.5 * self.dx)
+        if len(bad):
+            i = bad[0]
+            raise ValueError(
+                f"{len(bad)} fluid particles overlap the walls (the first at {fx[i].round(6).tolist()}, "
+                f"{dist[i]:.3g} m from a wall particle): fluid boxes must end at the wet face of the walls"
+            )
+        if self._box_walls and all(name != "polyline" for name in self._wall_kinds):
+            outside = np.ones(len(fx), bool)
+            for lo, hi in self._box_walls:
+                outside &= np.any((fx < lo - 1e-9) | (fx > hi + 1e-9), axis=1)
+            if np.any(outside):
+                i = np.flatnonzero(outside)[0]
+                lo, hi = self._box_walls[0]
+                raise ValueError(
+                    f"{int(outside.sum())} fluid particles lie outside the walls box lo={lo.tolist()} "
+                    f"hi={hi.tolist()} (the first at {fx[i].round(6).tolist()}): move the fluid box inside"
+                )
