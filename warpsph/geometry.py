@@ -71,6 +71,44 @@ def box_walls(lo, hi, dx: float, layers: int, open_top: bool = False) -> tuple[n
     return pts, vol
 
 
+def box_pieces(lo, hi, thickness: float, open_top: bool = False) -> list[np.ndarray]:
+    """The solid of box walls as slabs: 2D rectangles (4, 2) CCW, or 3D boxes (2, 3) of (lo, hi)."""
+    lo = np.asarray(lo, float)
+    hi = np.asarray(hi, float)
+    t = thickness
+    dim = len(lo)
+    olo, ohi = lo - t, hi + t
+    top = hi[-1] if open_top else ohi[-1]
+    boxes = []
+    if dim == 2:
+        boxes = [((olo[0], olo[1]), (lo[0], top)), ((hi[0], olo[1]), (ohi[0], top)),
+                 ((lo[0], olo[1]), (hi[0], lo[1]))]
+        if not open_top:
+            boxes.append(((lo[0], hi[1]), (hi[0], ohi[1])))
+        return [np.array([[a[0], a[1]], [b[0], a[1]], [b[0], b[1]], [a[0], b[1]]]) for a, b in boxes]
+    boxes = [((olo[0], olo[1], olo[2]), (lo[0], ohi[1] if not open_top else hi[1], ohi[2])),
+             ((hi[0], olo[1], olo[2]), (ohi[0], ohi[1] if not open_top else hi[1], ohi[2])),
+             ((lo[0], olo[1], olo[2]), (hi[0], lo[1], ohi[2])),
+             ((lo[0], lo[1], olo[2]), (hi[0], top, lo[2])),
+             ((lo[0], lo[1], hi[2]), (hi[0], top, ohi[2]))]
+    if not open_top:
+        boxes.append(((lo[0], hi[1], lo[2]), (hi[0], ohi[1], hi[2])))
+    return [np.array(b, dtype=float) for b in boxes]
+
+
+def polyline_pieces(points, thickness: float, side: str = "right") -> list[np.ndarray]:
+    """The solid of a polyline wall as one quad (4, 2) per segment, counter-clockwise."""
+    pts = np.asarray(points, dtype=float)
+    out = []
+    for a, b in zip(pts[:-1], pts[1:]):
+        t = (b - a) / np.linalg.norm(b - a)
+        n = _normals(t[None], side)[0] * thickness
+        quad = np.array([a, b, b + n, a + n])
+        area = 0.5 * np.sum(quad[:, 0] * np.roll(quad[:, 1], -1) - np.roll(quad[:, 0], -1) * quad[:, 1])
+        out.append(quad if area > 0 else quad[::-1].copy())
+    return out
+
+
 def _normals(t: np.ndarray, side: str) -> np.ndarray:
     # right-hand normal of a tangent (tx, ty) is (ty, -tx)
     n = np.stack([t[:, 1], -t[:, 0]], axis=1)

@@ -87,6 +87,7 @@ def run(
     dt_max: float = 1.0e-3,
     block: int | None = None,
     graph: bool | None = None,
+    writers: list | None = None,
 ) -> Result:
     """Advance ``scene`` from t = 0 to ``t_end`` (s).
 
@@ -101,6 +102,8 @@ def run(
         dt_max: largest time step (s).
         block: steps launched between two looks at the clock (default 2 on the CPU, 32 on CUDA).
         graph: capture blocks of steps as CUDA graphs (default: on CUDA).
+        writers: frame writers (objects with ``dt``, ``open(scene, solver)``, ``write(frame)`` and
+            ``close()``, such as the USD writer); each gets a :class:`Frame` every ``dt`` seconds.
     """
     if not (isinstance(t_end, (int, float)) and math.isfinite(t_end) and t_end > 0):
         raise ValueError(f"t_end={t_end!r} must be a positive end time in seconds")
@@ -115,14 +118,14 @@ def run(
     import warp as wp
 
     from .measure import Measurements
-    from .solver import Model, Solver, State
+    from .solver import Model, Solver
 
     setup_start = time.perf_counter()
     with wp.ScopedDevice(wp_device):
         model = Model(scene, wp_device)
         solver = Solver(model, cfl=cfl, dt_max=dt_max)
-        state_a = State(model, scene)
-        state_b = State(model, scene)
+        state_a = solver.make_state()
+        state_b = solver.make_state()
         solver.initialize(state_a)
         measure = Measurements(solver)
         writer = None
@@ -167,14 +170,32 @@ def run(
                     fix="smaller cfl, larger c0, delta > 0, alpha > 0")
             return row
 
+        frame_writers = list(writers or [])
+        for w in frame_writers:
+            w.open(scene, solver)
+
+        def write_frames(due):
+            frame = Frame(solver, state_a, rows[-1] if rows else {})
+            for w in due:
+                w.write(frame)
+
         setup_seconds = time.perf_counter() - setup_start
         prog = _Progress(progress, t_end)
         start = time.perf_counter()
         try:
             record()
+            write_frames(frame_writers)
+            # events: output times k * output_dt and each writer's frame times j * writer.dt
             n_out = int(math.ceil(t_end / output_dt - 1e-9))
-            for k in range(1, n_out + 1):
-                target = min(k * output_dt, t_end)
+            k_out = 1
+            k_w = [1] * len(frame_writers)
+            while True:
+                t_out = min(k_out * output_dt, t_end) if k_out <= n_out else math.inf
+                t_w = [min(k * w.dt, t_end) if k * w.dt < t_end + 0.5 * w.dt else math.inf
+                       for k, w in zip(k_w, frame_writers)]
+                target = min([t_out] + t_w)
+                if target == math.inf:
+                    break
                 wp.launch(_set_target_kernel(), dim=1, inputs=[solver.clock, wp.float64(target)])
                 clock = solver.clock.numpy()
                 while clock[0] < target:
@@ -182,7 +203,15 @@ def run(
                     launch(block // 2 if n_steps >= block else 1)
                     clock = solver.clock.numpy()
                     prog.update(clock[0], int(solver.steps.numpy()[0]), clock[2])
-                record()
+                if t_out == target:
+                    record()
+                    k_out += 1
+                due = [w for w, tw in zip(frame_writers, t_w) if tw == target]
+                if due:
+                    write_frames(due)
+                    for i, tw in enumerate(t_w):
+                        if tw == target:
+                            k_w[i] += 1
         except SimulationError as err:
             err.result = _result(scene, rows, state_a, solver, wp_device, start, setup_seconds)
             raise
@@ -190,8 +219,54 @@ def run(
             prog.close()
             if writer:
                 writer.close()
+            for w in frame_writers:
+                w.close()
         wp.synchronize_device(wp_device)
         return _result(scene, rows, state_a, solver, wp_device, start, setup_seconds)
+
+
+class Frame:
+    """The state at one frame time, copied to the host on first access (NumPy, SI units)."""
+
+    def __init__(self, solver, state, row: dict):
+        self.solver = solver
+        self.state = state
+        self.series = dict(row)
+        """The series row recorded at this time (or the latest one before it)."""
+        self.t = float(solver.clock.numpy()[0])
+        """Time (s)."""
+        self._cache = {}
+
+    def _get(self, key, fn):
+        if key not in self._cache:
+            self._cache[key] = fn()
+        return self._cache[key]
+
+    @property
+    def x(self):
+        """Positions of all particles (n, 3), fluid first."""
+        return self._get("x", lambda: self.state.x.numpy())
+
+    @property
+    def v(self):
+        """Velocities of all particles (n, 3)."""
+        return self._get("v", lambda: self.state.v.numpy())
+
+    @property
+    def rho(self):
+        """Densities of all particles (n,)."""
+        return self._get("rho", lambda: self.state.rho.numpy())
+
+    @property
+    def p(self):
+        """Pressures of all particles at the last force evaluation (n,)."""
+        return self._get("p", lambda: self.solver.p.numpy())
+
+    @property
+    def body_q(self):
+        """Rigid-body poses (bodies, 3) as (x, y, roll), or None."""
+        q = self.state.body_q
+        return None if q is None else self._get("body_q", lambda: q.numpy())
 
 
 def _set_target_kernel():

@@ -42,6 +42,9 @@ class WallGroup:
     """First index of the group's particles among the wall particles."""
     count: int
     """Number of particles in the group."""
+    pieces: list = field(default_factory=list)
+    """Solid shape of the group at t = 0, as convex pieces whose union is the wall: in 2D each a
+    polygon (k, 2) in counter-clockwise order; in 3D each an axis-aligned box (2, 3) of (lo, hi)."""
 
 
 @dataclass
@@ -227,11 +230,22 @@ class SceneBuilder:
         """
         pts, vol = self._wall_particles(box=box, polyline=polyline, thickness=thickness, side=side,
                                         open_top=open_top)
+        pieces = self._wall_pieces(box=box, polyline=polyline, thickness=thickness, side=side, open_top=open_top)
         if box is not None:
             self._box_walls.append((_vec(box[0], self.dim, "box lo"), _vec(box[1], self.dim, "box hi")))
         self._wall_kinds.append("box" if box is not None else "polyline")
-        self._walls.append((name, pts, vol))
+        self._walls.append((name, pts, vol, pieces))
         return self
+
+    def _wall_pieces(self, *, box=None, polyline=None, thickness=None, side="right", open_top=False):
+        """Convex pieces of a wall's solid (see :attr:`WallGroup.pieces`)."""
+        if box is not None:
+            lo = np.asarray(box[0], float)
+            hi = np.asarray(box[1], float)
+            t = self.wall_layers * self.dx if thickness is None else max(1, round(thickness / self.dx)) * self.dx
+            return geometry.box_pieces(lo, hi, t, open_top=open_top)
+        thick = self.wall_layers * self.dx if thickness is None else thickness
+        return geometry.polyline_pieces(polyline, thick, side)
 
     def _wall_particles(self, *, box=None, polyline=None, thickness=None, side="right", open_top=False):
         if (box is None) == (polyline is None):
@@ -250,10 +264,11 @@ class SceneBuilder:
         thick = self.wall_layers * self.dx if thickness is None else thickness
         return geometry.polyline_walls(polyline, self.dx, thick, side)
 
-    def add_wall_group(self, name: str, positions, volumes):
-        """Wall particles made elsewhere (used by scenes and feature modules)."""
+    def add_wall_group(self, name: str, positions, volumes, pieces=()):
+        """Wall particles made elsewhere (used by scenes and feature modules); ``pieces`` as in
+        :attr:`WallGroup.pieces`."""
         pts = np.asarray(positions, dtype=float)
-        self._walls.append((name, pts, np.asarray(volumes, dtype=float)))
+        self._walls.append((name, pts, np.asarray(volumes, dtype=float), list(pieces)))
         self._wall_kinds.append("polyline")
         return self
 
@@ -314,8 +329,10 @@ class SceneBuilder:
         wx = np.concatenate([w[1] for w in self._walls])
         wvol = np.concatenate([w[2] for w in self._walls])
         groups, start = [], 0
-        for name, pts, _ in self._walls:
-            groups.append(WallGroup(name, start, len(pts)))
+        for name, pts, _, pieces in self._walls:
+            if any(g.name == name for g in groups):
+                raise ValueError(f"two wall groups are named {name!r}: give each add_walls a name of its own")
+            groups.append(WallGroup(name, start, len(pts), pieces))
             start += len(pts)
         self._check_fluid_in_walls(fx, wx)
 

@@ -160,6 +160,13 @@ class Solver:
             self.passes.insert(3, "wall_forces")
         self._wall_forces_current = False
 
+    def make_state(self) -> State:
+        """A new State of the model at t = 0, with the arrays the components add to it."""
+        state = State(self.model, self.model.scene)
+        for c in self.components:
+            c.init_state(state)
+        return state
+
     # -- the pieces of a step ---------------------------------------------------------------------
     def _launch(self, kernel, dim, inputs):
         if dim > 0:
@@ -254,6 +261,9 @@ class Component:
 
     def __init__(self, solver: Solver):
         self.solver = solver
+
+    def init_state(self, state: State):
+        """Add this component's arrays to a new State (e.g. state.body_q); called for both buffers."""
 
     def initialize(self, state: State):
         """Before the first force evaluation (t = 0)."""
