@@ -1,17 +1,15 @@
 """Walls under a prescribed motion: a tank rolling about an axis, a flap wave maker about its hinge.
 
-A scene declares the motion with :func:`prescribed_rotation`; the solver imports this module only
-then. The walls' velocity and acceleration come from the analytic motion.
+A scene declares the motion with :func:`prescribed_rotation` (this module holds no Warp code); the
+solver imports the component, :mod:`warpsph.moving_walls`, and its kernels only for such a scene.
+The walls' velocity and acceleration come from the analytic motion.
 """
 
 from __future__ import annotations
 
 import numpy as np
-import warp as wp
 
-from .kernels import motion as motion_kernels
 from .scene import ComponentSpec
-from .solver import Component
 
 
 def prescribed_rotation(group: str, *, pivot, amplitude: float, omega: float, phase: float = 0.0,
@@ -33,7 +31,7 @@ def prescribed_rotation(group: str, *, pivot, amplitude: float, omega: float, ph
     pivot = np.asarray(pivot, dtype=float).ravel()
     if pivot.shape != (2,):
         raise ValueError(f"pivot={pivot.tolist()} must be a 2D point (x, y)")
-    return ComponentSpec("warpsph.motion", "PrescribedRotation",
+    return ComponentSpec("warpsph.moving_walls", "PrescribedRotation",
                          dict(group=group, pivot=pivot, amplitude=float(amplitude), omega=float(omega),
                               phase=float(phase), ramp_time=float(ramp_time), name=name or group))
 
@@ -53,43 +51,3 @@ def rotation_angle(t, amplitude, omega, phase=0.0, ramp_time=0.0):
     dth = amplitude * (dr * s + r * omega * c)
     ddth = amplitude * (ddr * s + 2 * dr * omega * c - r * omega**2 * s)
     return th, dth, ddth
-
-
-class PrescribedRotation(Component):
-    """Rotates one wall group rigidly about a pivot (see :func:`prescribed_rotation`)."""
-
-    def __init__(self, solver, *, group, pivot, amplitude, omega, phase, ramp_time, name):
-        super().__init__(solver)
-        sc = solver.model.scene
-        groups = {g.name: g for g in sc.wall_groups}
-        if group not in groups:
-            raise ValueError(f"wall group {group!r} not in the scene (groups: {sorted(groups)})")
-        g = groups[group]
-        self.group = g
-        self.first = solver.model.n_fluid + g.start
-        self.pivot = np.array([pivot[0], pivot[1], 0.0])
-        r0 = sc.wall_x[g.start:g.start + g.count] - self.pivot
-        self.body_r = wp.array(r0.astype(np.float32), dtype=wp.vec3, device=solver.model.device)
-        """Offsets of the group's particles from the pivot at theta = 0 (m), shape (count,)."""
-        self.amplitude, self.omega, self.phase, self.ramp_time = amplitude, omega, phase, ramp_time
-        self.name = name
-        self.passes = [f"prescribed_rotation({group})"]
-
-    def kinematics(self, state):
-        s = self.solver
-        wp.launch(motion_kernels.rotate_walls, dim=self.group.count,
-                  inputs=[self.body_r, self.first, wp.vec3(*self.pivot.astype(np.float32)), self.amplitude,
-                          self.omega, self.phase, self.ramp_time, s.clock, state.x, state.v, s.v_eval, state.a],
-                  device=s.model.device)
-
-    def angle(self, t):
-        return rotation_angle(t, self.amplitude, self.omega, self.phase, self.ramp_time)[0]
-
-    def series(self, state) -> dict[str, float]:
-        s = self.solver
-        t = float(s.clock.numpy()[0])
-        g = self.group
-        f = s.wall_force.numpy()[g.start:g.start + g.count].astype(np.float64)
-        x = state.x.numpy()[self.first:self.first + g.count].astype(np.float64) - self.pivot
-        moment = float(np.sum(x[:, 0] * f[:, 1] - x[:, 1] * f[:, 0]))
-        return {f"{self.name}.angle": float(self.angle(t)), f"{self.name}.moment": moment}

@@ -25,8 +25,11 @@ def asset_path(name: str) -> Path:
 
 def load_csv(name: str) -> dict[str, np.ndarray]:
     """Columns of a reference CSV by header name (lines starting with '#' are its source notes)."""
-    data = np.genfromtxt(asset_path(name), delimiter=",", names=True, comments="#", dtype=float)
-    return {k: np.asarray(data[k]) for k in data.dtype.names}
+    lines = [ln.strip() for ln in asset_path(name).read_text().splitlines()]
+    lines = [ln for ln in lines if ln and not ln.startswith("#")]
+    header = [h.strip() for h in lines[0].split(",")]
+    rows = np.array([[float(v) for v in ln.split(",")] for ln in lines[1:]])
+    return {k: rows[:, i] for i, k in enumerate(header)}
 
 
 def martin_moyce_front() -> dict[str, np.ndarray]:

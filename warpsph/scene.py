@@ -26,7 +26,7 @@ class ComponentSpec:
     """
 
     module: str
-    """Python module that implements the feature, e.g. ``"warpsph.motion"``."""
+    """Python module that implements the feature, e.g. ``"warpsph.moving_walls"``."""
     factory: str
     """Name of the component class in that module."""
     kwargs: dict = field(default_factory=dict)
@@ -119,7 +119,9 @@ class SceneBuilder:
     Args:
         dim: 2 or 3.
         dx: initial particle spacing (m).
-        h_factor: smoothing length h = h_factor * dx (1.0 to 2.0).
+        h_factor: smoothing length h = h_factor * dx (1.0 to 2.0); default 1.3 for the cubic
+            spline and 1.5 for Wendland C2, whose particles are not in equilibrium on a lattice at
+            1.3 (a hydrostatic column then holds a pressure about 3 % too high).
         kernel: "cubic_spline" (the paper's M4) or "wendland_c2".
         rho0: reference density (kg/m^3).
         c0: numerical speed of sound (m/s); by default ``c0_factor`` times ``v_max``.
@@ -140,7 +142,7 @@ class SceneBuilder:
         dim: int = 2,
         dx: float = 0.01,
         *,
-        h_factor: float = 1.3,
+        h_factor: float | None = None,
         kernel: str = "cubic_spline",
         rho0: float = 1000.0,
         c0: float | None = None,
@@ -159,6 +161,8 @@ class SceneBuilder:
             raise ValueError(f"dim={dim} must be 2 or 3")
         if not (isinstance(dx, (int, float)) and math.isfinite(dx) and dx > 0):
             raise ValueError(f"dx={dx!r} must be a positive particle spacing in metres")
+        if h_factor is None:
+            h_factor = 1.5 if kernel == "wendland_c2" else 1.3
         if not (1.0 <= h_factor <= 2.0):
             raise ValueError(f"h_factor={h_factor} must lie in 1.0..2.0 (h/dx; 1.2 to 1.3 is usual)")
         kernel_id(kernel)
@@ -275,6 +279,46 @@ class SceneBuilder:
     def add_component(self, spec: ComponentSpec):
         """Declare a feature the solver must run (see :class:`ComponentSpec`)."""
         self.components.append(spec)
+        return self
+
+    def add_rigid_body(self, *, name: str, polylines, thickness, mass: float, inertia: float, cog,
+                       dofs=("x", "y", "roll"), side="right", roll: float = 0.0, displace: bool = True,
+                       primary: bool = False):
+        """A free rigid body of wall particles (2D), moving under gravity and the fluid's load.
+
+        ``polylines``: each the wet face of a body wall ``thickness`` deep (one value or one per
+        line), layers on ``side`` as in :meth:`add_walls`; given with the body upright. ``mass``
+        (kg per metre), ``inertia`` about G (kg m^2 per metre) and ``cog`` G (x, y) are the user's,
+        not derived from the particles. ``dofs``: the free ones among "x" (sway), "y" (heave),
+        "roll"; the others are locked (the loads are still reported). ``roll``: initial heel (rad,
+        CCW) about G. ``displace``: remove the fluid added so far inside the closed polylines or
+        within 3/4 dx of the body's particles (add ballast water afterwards). ``primary``: this
+        body's series are also "roll", "heave", "sway" and it sets ``Result.capsized_at``.
+        Series: see :mod:`warpsph.rigid`.
+        """
+        from .rigid import body_particles, check_body, displaced_fluid
+
+        if self.dim != 2:
+            raise ValueError("rigid bodies are 2D only (sway, heave, roll)")
+        free = check_body(name, mass, inertia, dofs)
+        if not np.isfinite(roll):
+            raise ValueError(f"roll={roll!r} must be a finite initial heel in radians")
+        pts, vol, offsets, pieces, outlines = body_particles(polylines, self.dx, thickness, side, cog, roll)
+        if displace:
+            for k, (fx, fvol, surf) in enumerate(self._fluid):
+                keep = ~displaced_fluid(fx, pts, outlines, 0.75 * self.dx)
+                self._fluid[k] = (fx[keep], fvol[keep], surf)
+            self._fluid = [f for f in self._fluid if len(f[0])]
+        self.add_wall_group(name, pts, vol, pieces)
+        body = dict(name=name, offsets=offsets, mass=float(mass), inertia=float(inertia),
+                    cog=tuple(float(c) for c in cog), roll=float(roll), free=free, primary=bool(primary))
+        spec = next((c for c in self.components if c.module == "warpsph.rigid"), None)
+        if spec is None:
+            self.components.append(ComponentSpec("warpsph.rigid", "RigidBodies", {"bodies": [body]}))
+        else:
+            if any(b["name"] == name for b in spec.kwargs["bodies"]):
+                raise ValueError(f"a rigid body named {name!r} exists already")
+            spec.kwargs["bodies"].append(body)
         return self
 
     # -- probes --------------------------------------------------------------------------------

@@ -24,13 +24,22 @@ class FrontError:
     """Root mean square of ``rel_error``."""
     max_abs: float
     """Largest |rel_error|."""
+    delay: float = 0.0
+    """Start delay of the experiment (in T) that was allowed for: the simulation is compared at
+    T - delay. 0 unless fitted (``fit_delay=True``)."""
 
 
-def front_error(T, Z, *, reference: str = "martin_moyce", T_max: float = 2.5) -> FrontError:
+def front_error(T, Z, *, reference: str = "martin_moyce", T_max: float = 2.5, fit_delay: bool = False,
+                max_delay: float = 0.5) -> FrontError:
     """Compare a simulated front Z(T) (Z = x/a, T = t sqrt(2g/a)) with a published one up to ``T_max``.
 
     The simulated series is interpolated linearly at the reference's times; reference points later
     than the simulation are left out.
+
+    ``fit_delay``: the experiments started their clocks when the gate began to lift, and the water
+    needs a moment to get free of it, so measured fronts lag an instantaneous release. With this
+    option the start delay (0 to ``max_delay``, in T) that minimises the RMS error is found, and
+    the simulation at T - delay is compared with the reference at T. The delay is reported.
     """
     ref = {"martin_moyce": references.martin_moyce_front, "koshizuka_oka": references.koshizuka_oka_front}
     if reference not in ref:
@@ -40,9 +49,19 @@ def front_error(T, Z, *, reference: str = "martin_moyce", T_max: float = 2.5) ->
     Z = np.asarray(Z, float)
     keep = (data["T"] <= T_max) & (data["T"] <= T.max()) & (data["T"] > 0)
     Tr, Zr = data["T"][keep], data["Z"][keep]
-    Zs = np.interp(Tr, T, Z)
-    rel = (Zs - Zr) / Zr
-    return FrontError(reference, Tr, Zr, Zs, rel, float(np.sqrt(np.mean(rel**2))), float(np.max(np.abs(rel))))
+
+    def compare(delay):
+        Zs = np.interp(Tr - delay, T, Z, left=Z[0])
+        return Zs, (Zs - Zr) / Zr
+
+    delay = 0.0
+    if fit_delay:
+        delays = np.linspace(0.0, max_delay, int(round(max_delay / 0.001)) + 1)
+        rms = [np.sqrt(np.mean(compare(d)[1] ** 2)) for d in delays]
+        delay = float(delays[int(np.argmin(rms))])
+    Zs, rel = compare(delay)
+    return FrontError(reference, Tr, Zr, Zs, rel, float(np.sqrt(np.mean(rel**2))), float(np.max(np.abs(rel))),
+                      delay)
 
 
 @dataclass

@@ -101,7 +101,7 @@ def dynamic_wall_density_rate(
 def dynamic_wall_state(
     rho_in: wp.array(dtype=float),
     drho: wp.array(dtype=float),
-    dt: wp.array(dtype=wp.float64),
+    clock: wp.array(dtype=wp.float64),
     v: wp.array(dtype=wp.vec3),
     n_fluid: int,
     prm: FluidParams,
@@ -113,7 +113,8 @@ def dynamic_wall_state(
     """Advance the density of dynamic wall particles (never below rho0) and set their pressure."""
     k = wp.tid()
     w = n_fluid + k
-    r = wp.max(rho_in[w] + float(dt[0]) * drho[w], prm.rho0)
+    # clock[1] is the step's dt (see kernels/integrate.py)
+    r = wp.max(rho_in[w] + float(clock[1]) * drho[w], prm.rho0)
     rho_out[w] = r
     rho_eval[w] = r
     p[w] = pressure_from_density(r, prm)

@@ -2,9 +2,26 @@
 
 - :func:`hydrostatic_tank`: water at rest in a box (validation rung 2).
 - :func:`dam_break`: a collapsing water column (Martin and Moyce 1952, Lobovsky et al. 2014).
+- :func:`sloshing_tank`: forced-roll sloshing in a partially filled tank (the paper's section 3.1).
 """
 
-from .dam_break import dam_break
-from .hydrostatic import hydrostatic_tank
+import importlib
 
-__all__ = ["dam_break", "hydrostatic_tank"]
+# each scene's module is imported on first use, so that a scene never loads another's features
+_SCENES = {"dam_break": ".dam_break", "hydrostatic_tank": ".hydrostatic", "sloshing_tank": ".sloshing",
+           "ballast_ship": ".ballast"}
+
+
+def __getattr__(name):
+    if name in _SCENES:
+        try:
+            return getattr(importlib.import_module(_SCENES[name], __name__), name)
+        except ModuleNotFoundError as err:
+            raise AttributeError(f"scene {name!r} is not available: {err}") from None
+    raise AttributeError(f"module 'warpsph.scenes' has no attribute {name!r}")
+
+
+def __dir__():
+    return sorted(list(globals()) + list(_SCENES))
+
+__all__ = list(_SCENES)
