@@ -30,6 +30,10 @@ def add_common(p: argparse.ArgumentParser, *, t_end: float, dx: float | None):
     p.add_argument("--csv", default=None, help="write the time series to this CSV file")
     p.add_argument("--cfl", type=float, default=0.25, help="acoustic CFL number (default 0.25)")
     p.add_argument("--quiet", action="store_true", help="no progress on stderr")
+    p.add_argument("--usd", default=None, metavar="PATH",
+                   help="write a USD stage of the run (.usd/.usdc binary, .usda text)")
+    p.add_argument("--usd-dt", type=float, default=None, help="USD frame interval in s (default: output interval)")
+    p.add_argument("--usd-fluid-every", type=int, default=1, help="write the fluid on every k-th USD frame (default 1)")
 
 
 def physics_args(p: argparse.ArgumentParser):
@@ -52,7 +56,10 @@ def physics_kwargs(a) -> dict:
 
 
 def run_kwargs(a) -> dict:
-    return dict(device=a.device, output_dt=a.output_dt, csv=a.csv, cfl=a.cfl, progress=not a.quiet)
+    kw = dict(device=a.device, output_dt=a.output_dt, csv=a.csv, cfl=a.cfl, progress=not a.quiet)
+    if getattr(a, "usd", None):
+        kw.update(usd=a.usd, usd_dt=a.usd_dt, usd_options=dict(fluid_every=a.usd_fluid_every))
+    return kw
 
 
 def summary(res, extra: dict | None = None):

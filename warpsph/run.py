@@ -88,6 +88,9 @@ def run(
     block: int | None = None,
     graph: bool | None = None,
     writers: list | None = None,
+    usd: str | None = None,
+    usd_dt: float | None = None,
+    usd_options: dict | None = None,
 ) -> Result:
     """Advance ``scene`` from t = 0 to ``t_end`` (s).
 
@@ -104,6 +107,10 @@ def run(
         graph: capture blocks of steps as CUDA graphs (default: on CUDA).
         writers: frame writers (objects with ``dt``, ``open(scene, solver)``, ``write(frame)`` and
             ``close()``, such as the USD writer); each gets a :class:`Frame` every ``dt`` seconds.
+        usd: path of a USD stage (.usd/.usdc binary, .usda text) the run is streamed into.
+        usd_dt: interval of the USD frames (s); by default ``output_dt``.
+        usd_options: more arguments of :class:`warpsph.io.usd.UsdWriter` (fluid_every, fluid_subset,
+            color_by, color_range, ascii, flush_every).
     """
     if not (isinstance(t_end, (int, float)) and math.isfinite(t_end) and t_end > 0):
         raise ValueError(f"t_end={t_end!r} must be a positive end time in seconds")
@@ -114,6 +121,13 @@ def run(
     if not isinstance(scene, Scene):
         raise TypeError("scene must be a warpsph Scene (from SceneBuilder.build() or warpsph.scenes)")
     wp_device = _check_device(device)
+    usd_writer = None
+    if usd:
+        from .io.usd import UsdWriter
+
+        usd_writer = UsdWriter(usd, output_dt if usd_dt is None else usd_dt, **(usd_options or {}),
+                               run_params=dict(t_end=t_end, device=device, output_dt=output_dt, cfl=cfl,
+                                               dt_max=dt_max))
 
     import warp as wp
 
@@ -170,7 +184,7 @@ def run(
                     fix="smaller cfl, larger c0, delta > 0, alpha > 0")
             return row
 
-        frame_writers = list(writers or [])
+        frame_writers = list(writers or []) + ([usd_writer] if usd_writer else [])
         for w in frame_writers:
             w.open(scene, solver)
 
