@@ -1,5 +1,6 @@
 """USD export: the stage a run writes must hold the run's own state and series, frame by frame."""
 
+import json
 import math
 
 import numpy as np
@@ -60,6 +61,7 @@ def rotating_tank():
     b.add_component(prescribed_rotation("tank", pivot=PIVOT, amplitude=AMP, omega=OMEGA))
     b.width = WIDTH
     b.name = "rotating_tank"
+    b.params = {"pivot": np.array(PIVOT), "omega": OMEGA, "label": "forced roll", "table": [[1, 2], [3, 4]]}
     return b.build()
 
 
@@ -90,6 +92,9 @@ def test_stage_opens_and_passes_compliance(tank_run):
     assert cld["warpsph_version"] == ws.__version__
     assert cld["run"]["t_end"] == 0.1 and cld["run"]["cfl"] == 0.25
     assert cld["scene"]["dx"] == scene.dx and cld["scene"]["name"] == "rotating_tank"
+    sp = cld["scene_params"]
+    assert list(sp["pivot"]) == list(PIVOT) and sp["omega"] == OMEGA and sp["label"] == "forced roll"
+    assert json.loads(sp["table"]) == [[1, 2], [3, 4]]
 
 
 def test_one_sample_per_frame_and_points_equal_the_state(tank_run):

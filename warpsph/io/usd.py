@@ -146,7 +146,10 @@ def _plain(value):
         value = value.tolist()
     if isinstance(value, (list, tuple)) and all(isinstance(v, (int, float)) and not isinstance(v, bool)
                                                 for v in value):
-        return [float(v) for v in value]
+        from pxr import Vt
+
+        # a plain list would become a vector of VtValues, which the crate format cannot store
+        return Vt.DoubleArray([float(v) for v in value])
     if isinstance(value, dict):
         return {str(k): _plain(v) for k, v in value.items() if v is not None}
     return json.dumps(value, default=str)
@@ -433,7 +436,9 @@ class UsdWriter:
                 target = None
                 if rest and gname in {gd["group"].name for gd in self.groups}:
                     target, attr = gname, rest
-                elif not rest and key in _BODY_KEYS and self._unprefixed_owner:
+                elif (not rest and key in _BODY_KEYS and self._unprefixed_owner
+                      and f"{self._unprefixed_owner}.{key}" not in row):
+                    # a body's own series ("roll"...) unless the group's "GROUP.key" says it already
                     target, attr = self._unprefixed_owner, key
                 if target is not None:
                     gd = next(gd for gd in self.groups if gd["group"].name == target)
