@@ -15,9 +15,12 @@ _SCENES = {"dam_break": ".dam_break", "hydrostatic_tank": ".hydrostatic", "slosh
 def __getattr__(name):
     if name in _SCENES:
         try:
-            return getattr(importlib.import_module(_SCENES[name], __name__), name)
+            fn = getattr(importlib.import_module(_SCENES[name], __name__), name)
         except ModuleNotFoundError as err:
             raise AttributeError(f"scene {name!r} is not available: {err}") from None
+        # importing a sub-module binds its name on the package; bind the function instead
+        globals()[name] = fn
+        return fn
     raise AttributeError(f"module 'warpsph.scenes' has no attribute {name!r}")
 
 

@@ -11,7 +11,7 @@ LOBOVSKY = {"H": 0.3, "L": 0.6, "tank_length": 1.61, "tank_height": 0.6, "sensor
 
 
 def dam_break(dx: float | None = None, *, case: str = "martin_moyce", a: float = 0.146, resolution: int | None = None,
-              tank_height: float | None = None, **physics) -> Scene:
+              tank_height: float | None = None, dim: int = 2, breadth: float | None = None, **physics) -> Scene:
     """A water column released at t = 0 against the left wall of a tank.
 
     ``case="martin_moyce"``: the square column of Martin and Moyce (n^2 = 2), ``a`` wide and ``2a``
@@ -25,21 +25,31 @@ def dam_break(dx: float | None = None, *, case: str = "martin_moyce", a: float =
 
     ``dx`` (m), or ``resolution`` particles across ``a`` (Martin-Moyce) or across H (Lobovsky);
     default 20. ``physics`` goes to :class:`warpsph.SceneBuilder`.
+
+    ``dim=3`` (Martin-Moyce only): the same section extruded ``breadth`` deep (default ``a``)
+    between two side walls, for 3D runs and benchmarks.
     """
     if case not in ("martin_moyce", "lobovsky"):
         raise ValueError(f"case={case!r} must be 'martin_moyce' or 'lobovsky'")
     scale = a if case == "martin_moyce" else LOBOVSKY["H"]
     if dx is None:
         dx = scale / (resolution or 20)
-    b = SceneBuilder(dim=2, dx=dx, **physics)
+    if dim not in (2, 3) or (dim == 3 and case != "martin_moyce"):
+        raise ValueError(f"dim={dim}: the Martin-Moyce case runs in 2D or 3D, the Lobovsky case in 2D")
+    b = SceneBuilder(dim=dim, dx=dx, **physics)
     if case == "martin_moyce":
         if not a > 0:
             raise ValueError(f"a={a} must be a positive column width (m)")
         length, height = 4.0 * a, tank_height or 3.0 * a
-        b.add_fluid_box((0.0, 0.0), (a, 2.0 * a))
-        b.add_walls(box=((0.0, 0.0), (length, height)), name="tank")
+        if dim == 2:
+            b.add_fluid_box((0.0, 0.0), (a, 2.0 * a))
+            b.add_walls(box=((0.0, 0.0), (length, height)), name="tank")
+        else:
+            breadth = breadth or a
+            b.add_fluid_box((0.0, 0.0, 0.0), (a, 2.0 * a, breadth))
+            b.add_walls(box=((0.0, 0.0, 0.0), (length, height, breadth)), name="tank")
         b.add_extent_probe("front", axis=0)
-        b.add_extent_probe("column_height", axis=1, hi=(1.0 * dx, 3.0e38))
+        b.add_extent_probe("column_height", axis=1, hi=(1.0 * dx,) + (3.0e38,) * (dim - 1))
         b.params = {"case": case, "a": a, "dx": dx, "time_scale": math.sqrt(2.0 * b.g / a)}
     else:
         L = LOBOVSKY

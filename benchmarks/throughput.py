@@ -1,0 +1,165 @@
+"""Particle-steps per second of the solver's step loop, by scene and size.
+
+    python benchmarks/throughput.py --device cpu
+    python benchmarks/throughput.py --device cuda:0 --out out/throughput_gpu
+
+Each case is built, initialised, warmed up (kernels compiled, graphs captured), then timed over
+whole blocks of steps with no output in between, as a long run spends its time. Printed and written
+(``--out``: throughput.csv, throughput.md): particles, steps timed, seconds, steps/s,
+particle-steps/s, neighbours per fluid particle.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import math
+import os
+import sys
+import time
+
+import numpy as np
+
+import warpsph as ws
+
+
+def neighbours_per_particle(scene, sample: int = 20000) -> float:
+    from warpsph.neighbours import neighbour_lists
+
+    x = np.concatenate([scene.fluid_x, scene.wall_x])[:, : scene.dim]
+    rng = np.random.default_rng(0)
+    # count around a sample of fluid particles only, on the CPU (cheap and exact)
+    if scene.n_particles > 400_000:
+        return float("nan")
+    lists = neighbour_lists(x, 2.0 * scene.h, device="cpu")
+    idx = rng.choice(scene.n_fluid, size=min(sample, scene.n_fluid), replace=False)
+    return float(np.mean([len(lists[i]) for i in idx]))
+
+
+def time_steps(scene, device: str, *, steps: int, block: int | None = None, graph: bool | None = None,
+               solver_options: dict | None = None) -> dict:
+    """Seconds for ``steps`` steps of the solver on ``device`` after a warm-up."""
+    import warp as wp
+
+    from warpsph.solver import Model, Solver
+
+    wp.init()
+    dev = wp.get_device(device)
+    block = block or (32 if dev.is_cuda else 4)
+    use_graph = dev.is_cuda if graph is None else graph
+    with wp.ScopedDevice(dev):
+        model = Model(scene, dev)
+        solver = Solver(model, **(solver_options or {}))
+        a, b = solver.make_state(), solver.make_state()
+        solver.initialize(a)
+        wp.launch(_target(), dim=1, inputs=[solver.clock, wp.float64(1.0e30)])
+
+        def pairs(n):
+            for _ in range(n):
+                solver.step(a, b)
+                solver.step(b, a)
+
+        g = None
+        if use_graph:
+            pairs(1)  # compile outside the capture
+            with wp.ScopedCapture(device=dev) as cap:
+                pairs(block // 2)
+            g = cap.graph
+
+        def launch():
+            if g is not None:
+                wp.capture_launch(g)
+            else:
+                pairs(block // 2)
+
+        launch()
+        wp.synchronize_device(dev)
+        n_blocks = max(1, int(math.ceil(steps / block)))
+        t0 = time.perf_counter()
+        for _ in range(n_blocks):
+            launch()
+        wp.synchronize_device(dev)
+        seconds = time.perf_counter() - t0
+        done = n_blocks * block
+        clock = solver.clock.numpy()
+        return {"steps": done, "seconds": seconds, "steps_per_s": done / seconds,
+                "particle_steps_per_s": done * scene.n_particles / seconds, "dt": float(clock[2]),
+                "device": str(dev) + (f" ({dev.name})" if dev.is_cuda else ""), "graph": g is not None}
+
+
+def _target():
+    from warpsph.kernels.integrate import set_target
+
+    return set_target
+
+
+def cases(device_is_cuda: bool, only: list[str] | None):
+    # (name, scene factory, steps to time)
+    out = []
+    sizes_2d = [250_000, 1_000_000, 4_000_000] if device_is_cuda else [10_000, 40_000]
+    for n in sizes_2d:
+        res = int(round(math.sqrt(n / 2)))
+        out.append((f"dambreak_2d_{n // 1000}k", lambda res=res: ws.scenes.dam_break(resolution=res),
+                    200 if device_is_cuda else 40))
+    sizes_3d = [1_000_000, 4_000_000] if device_is_cuda else [20_000]
+    for n in sizes_3d:
+        res = int(round((n / 2) ** (1 / 3)))
+        out.append((f"dambreak_3d_{n // 1000}k", lambda res=res: ws.scenes.dam_break(resolution=res, dim=3),
+                    100 if device_is_cuda else 10))
+    try:
+        ws.scenes.sloshing_tank
+        out.append(("sloshing_tank_dx0.002", lambda: ws.scenes.sloshing_tank(omega=4.0, dx=0.002),
+                    2000 if device_is_cuda else 100))
+    except AttributeError:
+        pass
+    try:
+        ws.scenes.ballast_ship
+        out.append(("ballast_ship_dx0.01", lambda: ws.scenes.ballast_ship(case=3, H=0.5, dx=0.01),
+                    1000 if device_is_cuda else 20))
+    except AttributeError:
+        pass
+    if only:
+        out = [c for c in out if any(o in c[0] for o in only)]
+    return out
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--device", default="cpu")
+    p.add_argument("--only", default=None, help="comma-separated substrings of case names")
+    p.add_argument("--steps", type=int, default=None, help="steps to time (default per case)")
+    p.add_argument("--out", default=None)
+    p.add_argument("--no-neighbours", action="store_true", help="skip counting neighbours")
+    a = p.parse_args(argv)
+    import warp as wp
+
+    wp.init()
+    is_cuda = wp.get_device(a.device).is_cuda
+    rows = []
+    for name, make, steps in cases(is_cuda, a.only.split(",") if a.only else None):
+        scene = make()
+        r = time_steps(scene, a.device, steps=a.steps or steps)
+        nb = float("nan") if a.no_neighbours else neighbours_per_particle(scene)
+        row = {"case": name, "particles": scene.n_particles, "fluid": scene.n_fluid, "dx": scene.dx,
+               "neighbours": nb, **r}
+        rows.append(row)
+        print(json.dumps(row), flush=True)
+    keys = ["case", "particles", "fluid", "neighbours", "steps", "seconds", "steps_per_s", "particle_steps_per_s",
+            "device", "graph"]
+    table = "| " + " | ".join(keys) + " |\n|" + "---|" * len(keys) + "\n"
+    for r in rows:
+        table += "| " + " | ".join(f"{r[k]:.4g}" if isinstance(r[k], float) else str(r[k]) for k in keys) + " |\n"
+    print(table)
+    if a.out:
+        os.makedirs(a.out, exist_ok=True)
+        with open(os.path.join(a.out, "throughput.csv"), "w", newline="") as f:
+            w = csv.DictWriter(f, list(rows[0]))
+            w.writeheader()
+            w.writerows(rows)
+        with open(os.path.join(a.out, "throughput.md"), "w") as f:
+            f.write(f"`{' '.join(sys.argv)}`, {time.strftime('%Y-%m-%d')}\n\n" + table)
+
+
+if __name__ == "__main__":
+    main()
