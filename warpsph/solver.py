@@ -120,18 +120,22 @@ class Solver:
         model: the scene's static data.
         cfl: acoustic CFL number (dt <= cfl h / (c + |u|)).
         dt_max: largest time step allowed (s).
+        dt_fixed: a fixed time step (s) instead of the adaptive one (0: adaptive); the stable limit is
+            still computed every step and its minimum kept in clock[4] for the health checks.
     """
 
-    def __init__(self, model: Model, *, cfl: float = 0.25, dt_max: float = 1.0e-3):
+    def __init__(self, model: Model, *, cfl: float = 0.25, dt_max: float = 1.0e-3, dt_fixed: float = 0.0):
         if not (0.0 < cfl <= 1.0):
             raise ValueError(f"cfl={cfl} must lie in (0, 1]; 0.25 is usual")
         self.model = model
         self.cfl = float(cfl)
         self.dt_max = float(dt_max)
+        self.dt_fixed = float(dt_fixed)
         d = model.device
         n, nw = model.n, model.n_wall
-        self.clock = wp.array(np.array([0.0, 0.0, 1.0e-6, 0.0]), dtype=wp.float64, device=d)
-        """[t, dt of the step, stable dt of the next step, output target] (s), float64."""
+        self.clock = wp.array(np.array([0.0, 0.0, 1.0e-6, 0.0, np.inf]), dtype=wp.float64, device=d)
+        """[t, dt of the step, dt of the next step, output target, smallest stable dt since the last
+        health check] (s), float64."""
         self.steps = wp.zeros(1, dtype=wp.int32, device=d)
         """Number of steps taken."""
         self.v_eval = wp.zeros(n, dtype=wp.vec3, device=d)
@@ -155,6 +159,9 @@ class Solver:
             self.components.append(getattr(module, spec.factory)(self, **spec.kwargs))
         for c in self.components:
             self.passes.extend(getattr(c, "passes", [c.__class__.__name__]))
+        self.fluid_ids = wp.array(np.arange(model.n_fluid, dtype=np.int32), dtype=wp.int32, device=d)
+        """Original index of each fluid particle (the order changes when particles are reordered)."""
+        self._reorder = None
         self.wall_forces_every_step = any(getattr(c, "needs_wall_forces", False) for c in self.components)
         if self.wall_forces_every_step:
             self.passes.insert(3, "wall_forces")
@@ -166,6 +173,45 @@ class Solver:
         for c in self.components:
             c.init_state(state)
         return state
+
+    def reorder(self, state: State):
+        """Sort the fluid particles of ``state`` by grid cell (outside CUDA graphs, between blocks).
+
+        Only ``state``'s fluid part is permuted: the other buffer's fluid arrays are all outputs of
+        the next step. ``fluid_ids`` follows the permutation.
+        """
+        from .kernels import reorder as rk
+
+        m = self.model
+        nf = m.n_fluid
+        if nf < 2:
+            return
+        d = m.device
+        if self._reorder is None:
+            lo = m.scene.domain[0] - 2.0 * m.cell
+            self._reorder = {
+                "keys": wp.zeros(2 * nf, dtype=wp.int32, device=d),
+                "order": wp.zeros(2 * nf, dtype=wp.int32, device=d),
+                "v3": wp.zeros(nf, dtype=wp.vec3, device=d),
+                "f": wp.zeros(nf, dtype=float, device=d),
+                "i": wp.zeros(nf, dtype=wp.int32, device=d),
+                "lo": wp.vec3(*np.asarray(lo, dtype=np.float32)),
+            }
+            if m.grid_dims[0] * m.grid_dims[1] * m.grid_dims[2] >= 2**31:
+                raise ValueError("grid too large to reorder by cell")
+        r = self._reorder
+        wp.launch(rk.cell_keys, dim=nf, inputs=[state.x, r["lo"], 1.0 / m.cell, wp.vec3i(*m.grid_dims),
+                                                 r["keys"], r["order"]], device=d)
+        wp.utils.radix_sort_pairs(r["keys"], r["order"], nf)
+        order = r["order"]
+        for arr in (state.x, state.v, state.a):
+            wp.launch(rk.gather_vec3, dim=nf, inputs=[arr, order, r["v3"]], device=d)
+            wp.copy(arr, r["v3"], count=nf)
+        for arr in (state.rho, state.drho, m.mass):
+            wp.launch(rk.gather_float, dim=nf, inputs=[arr, order, r["f"]], device=d)
+            wp.copy(arr, r["f"], count=nf)
+        wp.launch(rk.gather_int, dim=nf, inputs=[self.fluid_ids, order, r["i"]], device=d)
+        wp.copy(self.fluid_ids, r["i"], count=nf)
 
     # -- the pieces of a step ---------------------------------------------------------------------
     def _launch(self, kernel, dim, inputs):
@@ -228,7 +274,7 @@ class Solver:
 
     def _finish_step(self):
         wp.launch(integrate.stable_time_step, dim=1,
-                  inputs=[self.maxima, self.model.params, self.cfl, self.dt_max, self.clock],
+                  inputs=[self.maxima, self.model.params, self.cfl, self.dt_max, self.dt_fixed, self.clock],
                   device=self.model.device)
 
     def step(self, state_in: State, state_out: State):
@@ -282,4 +328,9 @@ class Component:
 
     def series(self, state: State) -> dict[str, float]:
         """Output-time values (host side; may read device data)."""
+        return {}
+
+    def checkpoint_arrays(self) -> dict:
+        """The component's own device arrays a restart needs (name -> wp.array), beyond the State's
+        (body_q and body_qd are saved with the State); :func:`warpsph.resume` copies them back."""
         return {}
