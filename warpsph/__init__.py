@@ -8,12 +8,12 @@
 
 from . import scenes
 from .errors import SimulationError
-from .run import Result, run
+from .run import Result, resume, run
 from .scene import ComponentSpec, Scene, SceneBuilder
 
 __version__ = "0.1.0"
 
-__all__ = ["ComponentSpec", "Result", "Scene", "SceneBuilder", "SimulationError", "run", "scenes",
+__all__ = ["ComponentSpec", "Result", "Scene", "SceneBuilder", "SimulationError", "resume", "run", "scenes",
            "__version__"]
 
 

@@ -233,6 +233,10 @@ class RigidBodies(Component):
             out["sway"] = float(q[k, 0] - self.q0[k, 0])
         return out
 
+    def checkpoint_arrays(self) -> dict:
+        # the pose and velocity are in the State; these are the rest a restart needs to continue exactly
+        return {"qdd": self.qdd, "qd_pred": self.qd_pred, "loads": self.loads, "capsize_time": self.capsize_time}
+
     def capsize_times(self) -> dict[str, float | None]:
         """First time each body's |roll| passed 90 degrees (s), or None (reads the device)."""
         t = self.capsize_time.numpy()

@@ -87,10 +87,20 @@ def run(
     dt_max: float = 1.0e-3,
     block: int | None = None,
     graph: bool | None = None,
+    reorder_every: int | None = None,
     writers: list | None = None,
     usd: str | None = None,
     usd_dt: float | None = None,
     usd_options: dict | None = None,
+    dt: float | None = None,
+    force_dt: bool = False,
+    health: str = "stop",
+    max_density_error: float = 0.05,
+    dt_floor: float | None = None,
+    remove_lost: bool = False,
+    checkpoint: str | None = None,
+    checkpoint_dt: float | None = None,
+    _restart: dict | None = None,
 ) -> Result:
     """Advance ``scene`` from t = 0 to ``t_end`` (s).
 
@@ -105,12 +115,31 @@ def run(
         dt_max: largest time step (s).
         block: steps launched between two looks at the clock (default 2 on the CPU, 32 on CUDA).
         graph: capture blocks of steps as CUDA graphs (default: on CUDA).
+        reorder_every: sort the fluid particles by grid cell every this many steps (default 256 on
+            CUDA, 0 = never on the CPU); ``Result.particles`` is given back in the original order.
         writers: frame writers (objects with ``dt``, ``open(scene, solver)``, ``write(frame)`` and
             ``close()``, such as the USD writer); each gets a :class:`Frame` every ``dt`` seconds.
         usd: path of a USD stage (.usd/.usdc binary, .usda text) the run is streamed into.
         usd_dt: interval of the USD frames (s); by default ``output_dt``.
         usd_options: more arguments of :class:`warpsph.io.usd.UsdWriter` (fluid_every, fluid_subset,
             color_by, color_range, ascii, flush_every).
+        dt: a fixed time step (s) for experts, instead of the adaptive one; checked against the
+            stability limit of the initial state (see :func:`warpsph.health.stability_limit`): a
+            larger dt is refused unless ``force_dt``. The step that lands on an output time is
+            shortened to land on it.
+        force_dt: accept a fixed ``dt`` beyond the limit, with a warning (the health checks then
+            stop the run when it blows up).
+        health: "stop" (default: raise :class:`warpsph.SimulationError` at the first failed check),
+            "count" (go on, counting failures in ``result.stats["health"]``) or "off"; the checks
+            run on the device at every output time (see :mod:`warpsph.health`).
+        max_density_error: largest compression rho / rho0 - 1 of any fluid particle.
+        dt_floor: smallest stable time step (s) allowed (default 1 % of cfl h / c0).
+        remove_lost: remove the fluid particles that leave the domain (counted in the series and
+            ``result.stats["particles_lost"]``) instead of stopping.
+        checkpoint: directory where the whole state is saved every ``checkpoint_dt``, for
+            :func:`warpsph.resume`.
+        checkpoint_dt: interval of the checkpoints (s), a whole multiple of ``output_dt``:
+            checkpoints are taken at output times, so that they never change the steps taken.
     """
     if not (isinstance(t_end, (int, float)) and math.isfinite(t_end) and t_end > 0):
         raise ValueError(f"t_end={t_end!r} must be a positive end time in seconds")
@@ -120,6 +149,21 @@ def run(
         raise ValueError(f"output_dt={output_dt!r} must be a positive interval in seconds")
     if not isinstance(scene, Scene):
         raise TypeError("scene must be a warpsph Scene (from SceneBuilder.build() or warpsph.scenes)")
+    from .health import MODES, check_fixed_dt
+
+    if health not in MODES:
+        raise ValueError(f"health={health!r} must be one of {MODES}")
+    if dt is not None:
+        check_fixed_dt(scene, dt, cfl=cfl, force=force_dt)
+    checkpoint_every = None
+    if checkpoint is not None:
+        from .checkpoint import checkpoint_interval
+
+        checkpoint_every = checkpoint_interval(checkpoint_dt, output_dt)
+    run_args = dict(t_end=t_end, output_dt=output_dt, cfl=cfl, dt_max=dt_max, block=block, graph=graph,
+                    dt=dt, force_dt=force_dt, health=health, max_density_error=max_density_error,
+                    dt_floor=dt_floor, remove_lost=remove_lost, checkpoint=checkpoint,
+                    checkpoint_dt=checkpoint_dt, reorder_every=reorder_every)
     wp_device = _check_device(device)
     usd_writer = None
     if usd:
@@ -131,24 +175,42 @@ def run(
 
     import warp as wp
 
+    from .health import Health
     from .measure import Measurements
     from .solver import Model, Solver
 
     setup_start = time.perf_counter()
     with wp.ScopedDevice(wp_device):
         model = Model(scene, wp_device)
-        solver = Solver(model, cfl=cfl, dt_max=dt_max)
+        solver = Solver(model, cfl=cfl, dt_max=dt_max, dt_fixed=float(dt or 0.0))
         state_a = solver.make_state()
         state_b = solver.make_state()
         solver.initialize(state_a)
         measure = Measurements(solver)
+        monitor = Health(solver, mode=health, max_density_error=max_density_error, dt_floor=dt_floor,
+                         remove_lost=remove_lost)
+        saver = None
+        if checkpoint is not None:
+            from .checkpoint import Checkpointer
+
+            saver = Checkpointer(checkpoint, checkpoint_every, scene, run_args, fresh=_restart is None)
+        rows: list[dict[str, float]] = []
+        loop_counters = {}
+        if _restart is not None:
+            from .checkpoint import restore
+
+            rows, loop_counters = restore(_restart, solver, state_a, state_b, monitor)
         writer = None
         if csv:
             from .io.csv import SeriesWriter
 
             writer = SeriesWriter(csv)
-        rows: list[dict[str, float]] = []
+            for row in rows:
+                writer.write(row)
         use_graph = wp_device.is_cuda if graph is None else (graph and wp_device.is_cuda)
+        if reorder_every is None:
+            reorder_every = 256 if wp_device.is_cuda else 0
+        last_reorder = [int(loop_counters.get("last_reorder", 0))]
         block = block or (32 if wp_device.is_cuda else 2)
         block += block % 2
 
@@ -171,17 +233,15 @@ def run(
 
         def record():
             row = measure.measure(state_a)
+            failure = monitor.check(state_a, row)
             rows.append(row)
             if writer:
                 writer.write(row)
-            if row["nonfinite"] > 0:
-                raise SimulationError(
-                    f"the run went unstable: {int(row['nonfinite'])} fluid particles have non-finite "
-                    f"position, velocity or density at t = {row['t']:.6g} s (step {int(row['steps'])}); "
-                    "reduce cfl or dt_max, raise c0, or switch on density diffusion (delta) and "
-                    "artificial viscosity (alpha)",
-                    time=row["t"], step=int(row["steps"]), what="nonfinite",
-                    fix="smaller cfl, larger c0, delta > 0, alpha > 0")
+            if failure is not None:
+                raise failure
+            if saver is not None:
+                saver.maybe_save(len(rows) - 1, solver, state_a, state_b, monitor, rows,
+                                 loop={"last_reorder": last_reorder[0]})
             return row
 
         frame_writers = list(writers or []) + ([usd_writer] if usd_writer else [])
@@ -197,12 +257,14 @@ def run(
         prog = _Progress(progress, t_end)
         start = time.perf_counter()
         try:
-            record()
+            if _restart is None:
+                record()
             write_frames(frame_writers)
             # events: output times k * output_dt and each writer's frame times j * writer.dt
             n_out = int(math.ceil(t_end / output_dt - 1e-9))
-            k_out = 1
-            k_w = [1] * len(frame_writers)
+            k_out = len(rows)
+            t_now = rows[-1]["t"]
+            k_w = [int(math.floor(t_now / w.dt + 1e-9)) + 1 for w in frame_writers]
             while True:
                 t_out = min(k_out * output_dt, t_end) if k_out <= n_out else math.inf
                 t_w = [min(k * w.dt, t_end) if k * w.dt < t_end + 0.5 * w.dt else math.inf
@@ -216,7 +278,11 @@ def run(
                     n_steps = (target - clock[0]) / max(clock[2], 1e-30)
                     launch(block // 2 if n_steps >= block else 1)
                     clock = solver.clock.numpy()
-                    prog.update(clock[0], int(solver.steps.numpy()[0]), clock[2])
+                    n_done = int(solver.steps.numpy()[0])
+                    if reorder_every and n_done - last_reorder[0] >= reorder_every:
+                        solver.reorder(state_a)
+                        last_reorder[0] = n_done
+                    prog.update(clock[0], n_done, clock[2])
                 if t_out == target:
                     record()
                     k_out += 1
@@ -228,6 +294,7 @@ def run(
                             k_w[i] += 1
         except SimulationError as err:
             err.result = _result(scene, rows, state_a, solver, wp_device, start, setup_seconds)
+            _health_stats(err.result, monitor, dt, _restart)
             raise
         finally:
             prog.close()
@@ -236,7 +303,29 @@ def run(
             for w in frame_writers:
                 w.close()
         wp.synchronize_device(wp_device)
-        return _result(scene, rows, state_a, solver, wp_device, start, setup_seconds)
+        res = _result(scene, rows, state_a, solver, wp_device, start, setup_seconds)
+        _health_stats(res, monitor, dt, _restart)
+        return res
+
+
+def _health_stats(res, monitor, dt, restart):
+    res.stats["particles_lost"] = int(res.series["particles_lost"][-1]) if len(res.times) else 0
+    res.stats["health"] = monitor.stats()
+    res.stats["dt_fixed"] = dt
+    res.stats["resumed_from"] = None if restart is None else float(restart["meta"]["rows"][-1]["t"])
+
+
+def resume(directory, *, t_end: float | None = None, at: float | None = None, **overrides) -> Result:
+    """Continue a run from its checkpoint in ``directory`` (see :func:`run`'s ``checkpoint``).
+
+    The resumed run takes exactly the steps the saved run would have taken, and returns the whole
+    result, series from t = 0. ``t_end`` may extend the run; ``at`` picks the latest checkpoint at
+    or before that time (default: the latest); ``overrides`` are other :func:`run` arguments
+    (device, progress, csv, usd, checkpoint...), except those that would change the steps.
+    """
+    from .checkpoint import resume as _resume
+
+    return _resume(directory, t_end=t_end, at=at, **overrides)
 
 
 class Frame:
@@ -277,6 +366,14 @@ class Frame:
         return self._get("p", lambda: self.solver.p.numpy())
 
     @property
+    def ids(self):
+        """Scene index of every particle (n,): fluid particles may be reordered during a run."""
+        def make():
+            m = self.solver.model
+            return np.concatenate([self.solver.fluid_ids.numpy(), np.arange(m.n_fluid, m.n, dtype=np.int32)])
+        return self._get("ids", make)
+
+    @property
     def body_q(self):
         """Rigid-body poses (bodies, 3) as (x, y, roll), or None."""
         q = self.state.body_q
@@ -294,12 +391,16 @@ def _result(scene, rows, state, solver, device, start, setup_seconds) -> Result:
     keys = list(rows[0]) if rows else []
     series = {k: np.array([r.get(k, np.nan) for r in rows]) for k in keys}
     dim = scene.dim
+    # back to the scene's particle order (fluid particles may have been reordered by cell)
+    nf = solver.model.n_fluid
+    order = np.arange(solver.model.n)
+    order[:nf] = np.argsort(solver.fluid_ids.numpy())
     particles = {
-        "x": state.x.numpy()[:, :dim].astype(np.float64),
-        "v": state.v.numpy()[:, :dim].astype(np.float64),
-        "rho": state.rho.numpy().astype(np.float64),
-        "p": solver.p.numpy().astype(np.float64),
-        "kind": solver.model.kind.numpy(),
+        "x": state.x.numpy()[order, :dim].astype(np.float64),
+        "v": state.v.numpy()[order, :dim].astype(np.float64),
+        "rho": state.rho.numpy()[order].astype(np.float64),
+        "p": solver.p.numpy()[order].astype(np.float64),
+        "kind": solver.model.kind.numpy()[order],
     }
     stats = {
         "particles": scene.n_particles,

@@ -379,6 +379,7 @@ class SceneBuilder:
             groups.append(WallGroup(name, start, len(pts), pieces))
             start += len(pts)
         self._check_fluid_in_walls(fx, wx)
+        self._check_bodies_apart(groups, wx)
 
         height = float(max(f[2] - f[0][:, 1].min() + 0.5 * self.dx for f in self._fluid))
         v_max = self.v_max or 2.0 * math.sqrt(self.g * max(height, self.dx))
@@ -406,6 +407,29 @@ class SceneBuilder:
             components=list(self.components), width=self.width, name=self.name, params=dict(self.params),
         )
         return scene
+
+    def _check_bodies_apart(self, groups, wx):
+        # a rigid body's particles closer than dx/2 to another wall group's: the solids overlap
+        spec = next((c for c in self.components if c.module == "warpsph.rigid"), None)
+        if spec is None:
+            return
+        from scipy.spatial import cKDTree
+
+        for body in spec.kwargs["bodies"]:
+            g = next(g for g in groups if g.name == body["name"])
+            own = np.zeros(len(wx), bool)
+            own[g.start:g.start + g.count] = True
+            if own.all():
+                continue
+            dist, idx = cKDTree(wx[~own]).query(wx[own], k=1)
+            k = int(np.argmin(dist))
+            if dist[k] < 0.5 * self.dx:
+                j = int(np.flatnonzero(~own)[idx[k]])
+                other = next(h.name for h in groups if h.start <= j < h.start + h.count)
+                raise ValueError(
+                    f"rigid body {body['name']!r} overlaps wall group {other!r} (particles {dist[k]:.3g} m apart "
+                    f"at {wx[own][k].round(6).tolist()}, less than dx/2): move its cog or change its polylines "
+                    "so that the solids keep at least dx apart")
 
     def _check_fluid_in_walls(self, fx, wx):
         # every fluid particle must keep dx from every wall particle (a lattice sits exactly dx away)

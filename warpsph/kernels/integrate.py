@@ -1,7 +1,8 @@
 """Time integration: kick-drift-kick (velocity Verlet) with the time step chosen on the device.
 
 One force evaluation per step. ``clock`` is a float64 array on the device:
-``[t, dt of the step in progress, stable dt for the next step, output target time]``. The host
+``[t, dt of the step in progress, dt for the next step, output target time, smallest stable dt
+since the last health check]``. The host
 sets the target between blocks of steps; every kernel reads dt from the clock, so a block of steps
 runs (and is captured as a CUDA graph) without the host ever seeing dt.
 """
@@ -14,6 +15,7 @@ T = wp.constant(0)
 DT = wp.constant(1)
 DT_NEXT = wp.constant(2)
 T_TARGET = wp.constant(3)
+DT_MIN = wp.constant(4)
 
 
 @wp.kernel
@@ -107,9 +109,14 @@ def stable_time_step(
     prm: FluidParams,
     cfl: float,
     dt_max: float,
+    dt_fixed: float,
     clock: wp.array(dtype=wp.float64),
 ):
-    """dt = min(CFL h / (c + |u|), 0.25 sqrt(h / |a|), 0.125 h^2 / nu, dt_max); resets the maxima."""
+    """dt = min(CFL h / (c + |u|), 0.25 sqrt(h / |a|), 0.125 h^2 / nu, dt_max); resets the maxima.
+
+    With ``dt_fixed`` > 0 the next step takes dt_fixed instead; either way clock[4] keeps the
+    smallest stable dt computed since the health checks last reset it.
+    """
     dt = dt_max
     if maxima[0] > 0.0:
         dt = wp.min(dt, cfl * prm.h / maxima[0])
@@ -117,6 +124,9 @@ def stable_time_step(
         dt = wp.min(dt, 0.25 * wp.sqrt(prm.h / maxima[1]))
     if prm.mu > 0.0:
         dt = wp.min(dt, 0.125 * prm.h * prm.h * prm.rho0 / prm.mu)
+    clock[DT_MIN] = wp.min(clock[DT_MIN], wp.float64(dt))
+    if dt_fixed > 0.0:
+        dt = dt_fixed
     clock[DT_NEXT] = wp.float64(dt)
     maxima[0] = 0.0
     maxima[1] = 0.0
