@@ -278,5 +278,31 @@ def test_ballast_ship_roll_on_the_hull_prim(tmp_path):
     data = ws.io.read_usd(path)
     hulls = [b for b in data.bodies.values() if "roll" in b.attributes] or [data.bodies["hull"]]
     hull = hulls[0]
-    np.testing.assert_allclose(hull.angle, res.series["roll"], rtol=0, atol=1e-5)
+    # the prim's rotation is relative to the scene's t = 0 pose
+    np.testing.assert_allclose(hull.angle, res.series["roll"] - res.series["roll"][0], rtol=0, atol=1e-5)
     np.testing.assert_array_equal(hull.attributes["roll"][1], res.series["roll"])
+
+
+def test_floating_box_roll_on_the_body_prim(tmp_path):
+    """A free rigid body: the prim's rotation is the body's roll (relative to its t = 0 heel)."""
+    floating = pytest.importorskip("warpsph.scenes.floating")
+    roll0 = 0.3
+    scene = floating.boxes_in_tank(0.03, boxes=[dict(name="box", x=0.5, draft=0.08, width=0.24, height=0.2,
+                                                     mass=19.2, roll=roll0, primary=True)],
+                                   tank_length=1.0, depth=0.3, c0=15.0)
+    path = tmp_path / "box.usd"
+    rec = Recorder(0.02)
+    res = ws.run(scene, 0.2, output_dt=0.02, usd=str(path), writers=[rec])
+    assert compliance_errors(path) == []
+    data = ws.io.read_usd(path)
+    box = data.bodies["box"]
+    assert res.series["roll"][0] == pytest.approx(roll0)
+    assert np.ptp(res.series["roll"]) > 1e-3  # the heeled box rights itself
+    np.testing.assert_allclose(box.angle, res.series["roll"] - roll0, rtol=0, atol=2e-6)
+    for key in ("roll", "heave", "sway", "moment", "fx", "fy"):
+        np.testing.assert_array_equal(box.attributes[key][1], res.series[f"box.{key}"] if key not in
+                                      ("roll", "heave", "sway") else res.series[key])
+    g = next(g for g in scene.wall_groups if g.name == "box")
+    for k, fr in enumerate(rec.frames):
+        moved = box.transform(scene.wall_x[g.start:g.start + g.count], k)
+        np.testing.assert_allclose(moved, fr["x"][scene.n_fluid + g.start:][:g.count], rtol=0, atol=5e-6)

@@ -370,7 +370,14 @@ class UsdWriter:
                     owners.setdefault(gname, c)
         self._owners = owners
         self._unprefixed_owner = None
-        if "hull" in keys:
+        for c in getattr(solver, "components", []):
+            # a rigid-body component names its primary body, whose series are "roll", "heave"...
+            names, k = getattr(c, "names", None), getattr(c, "primary", None)
+            if isinstance(k, int) and names and k < len(names) and names[k] in keys:
+                self._unprefixed_owner = names[k]
+        if self._unprefixed_owner:
+            pass
+        elif "hull" in keys:
             self._unprefixed_owner = "hull"
         elif len(owners) == 1:
             self._unprefixed_owner = next(iter(owners))
