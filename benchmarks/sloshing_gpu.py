@@ -1,0 +1,152 @@
+"""Sloshing tank (paper section 3.1) on one device, unattended, within a wall-time budget.
+
+    python benchmarks/sloshing_gpu.py --device cuda:0 --out OUT
+
+(a) timing: omega = 4 rad/s, dx = 0.002 m (the paper's 4,800 fluid particles), 5 periods, alone;
+(c) convergence: dx in --conv-dx x omega in --conv-omega, 5 periods each, one at a time (their wall
+    times are clean; (a) is reused for its own cell);
+(b) sweep: omega over --omega at --dx, 5 periods each, coarse grid first, --workers processes at a
+    time, until the budget (--budget-s, total for the script) runs out.
+Writes OUT/timing.json, OUT/convergence.csv, OUT/sweep.csv, OUT/series/*.csv, OUT/*.png and prints
+the tables. Try it on the CPU at a tiny size:
+
+    python benchmarks/sloshing_gpu.py --device cpu --dx 0.01 --conv-dx 0.01,0.0075 --conv-omega 8 \\
+        --omega 8:10:1 --periods 2 --out /tmp/slosh_bench
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import multiprocessing
+import os
+import sys
+import time
+from concurrent.futures import ProcessPoolExecutor
+
+import numpy as np
+
+import warpsph as ws
+from warpsph import sweeps
+
+
+def _print_row(prefix, r):
+    print(f"{prefix} omega {r['omega']:6.3f}  dx {r['dx']:.4f}  nf {int(r['fluid_particles']):6d}  "
+          f"steps {int(r['steps']):8d}  wall {r['wall_seconds']:8.2f} s  "
+          f"A1 {r.get('amplitude_1', math.nan):8.4f} N m  alpha1 {math.degrees(r.get('phase_lag_1', math.nan)):7.1f} deg  "
+          f"A2 {r.get('amplitude_2', math.nan):8.4f}  B {r.get('second_amplitude', math.nan):8.4f}  "
+          f"varpi {r.get('second_omega', math.nan):6.2f}  {r['device']} {r.get('error', '')}", flush=True)
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--device", default="cuda:0")
+    p.add_argument("--out", required=True)
+    p.add_argument("--dx", type=float, default=0.002, help="spacing of the timing run and the sweep (m)")
+    p.add_argument("--timing-omega", type=float, default=4.0)
+    p.add_argument("--omega", default="1:10:0.25", help="sweep frequencies (rad/s)")
+    p.add_argument("--conv-dx", default="0.004,0.003,0.002")
+    p.add_argument("--conv-omega", default="2,4,8")
+    p.add_argument("--periods", type=float, default=5.0)
+    p.add_argument("--workers", type=int, default=4, help="sweep runs at a time, one process each")
+    p.add_argument("--budget-s", type=float, default=290.0, help="wall-time budget of the whole script (s)")
+    p.add_argument("--skip", default="", help="comma list of stages to leave out: timing,convergence,sweep")
+    a = p.parse_args(argv)
+    os.makedirs(a.out, exist_ok=True)
+    series_dir = os.path.join(a.out, "series")
+    os.makedirs(series_dir, exist_ok=True)
+    skip = {s.strip() for s in a.skip.split(",") if s.strip()}
+    t0 = time.perf_counter()
+    runs = {}
+
+    def one(omega, dx, tag):
+        path = os.path.join(series_dir, f"{tag}_omega{omega:g}_dx{dx:g}.csv")
+        r = sweeps.run_sloshing(omega, dx, a.device, periods=a.periods, series_csv=path)
+        runs[(omega, dx)] = r
+        return r
+
+    # (a) the timing run; it also compiles every kernel before any worker process starts
+    if "timing" not in skip:
+        r = one(a.timing_omega, a.dx, "timing")
+        _print_row("timing", r.row)
+        with open(os.path.join(a.out, "timing.json"), "w") as f:
+            json.dump({k: (v if not isinstance(v, np.generic) else v.item()) for k, v in r.row.items()}, f,
+                      indent=1, default=float)
+        sweeps.plot_moment_fit(r.times, r.moment, [r.fit1, r.fit2], os.path.join(a.out, "timing_fit.png"),
+                               title=f"omega = {a.timing_omega:g} rad/s, dx = {a.dx:g} m, {r.row['device']}")
+
+    # (c) convergence, one run at a time
+    if "convergence" not in skip:
+        conv_dx = [float(v) for v in a.conv_dx.split(",")]
+        conv_w = [float(v) for v in a.conv_omega.split(",")]
+        rows = []
+        for w in conv_w:
+            for dx in conv_dx:
+                if time.perf_counter() - t0 > a.budget_s:
+                    print(f"convergence omega {w:g} dx {dx:g}: skipped, budget spent", flush=True)
+                    continue
+                r = runs.get((w, dx)) or one(w, dx, "conv")
+                rows.append(r.row)
+                _print_row("conv  ", r.row)
+        if rows:
+            import csv
+
+            with open(os.path.join(a.out, "convergence.csv"), "w", newline="") as f:
+                wr = csv.DictWriter(f, fieldnames=sweeps.COLUMNS + ["total_seconds"], extrasaction="ignore")
+                wr.writeheader()
+                for row in rows:
+                    wr.writerow(row)
+            _plot_convergence(rows, os.path.join(a.out, "convergence.png"))
+
+    # (b) the sweep, coarse grid first, with what is left of the budget
+    if "sweep" not in skip:
+        left = a.budget_s - (time.perf_counter() - t0)
+        if left <= 0:
+            print("sweep: skipped, budget spent", flush=True)
+        else:
+            executor = None
+            if a.workers > 1:
+                executor = ProcessPoolExecutor(max_workers=a.workers, mp_context=multiprocessing.get_context("spawn"))
+            ts = time.perf_counter()
+            try:
+                sw = sweeps.sloshing(a.omega, a.dx, a.device, periods=a.periods, csv=os.path.join(a.out, "sweep.csv"),
+                                     series_dir=os.path.join(series_dir, "sweep"), executor=executor,
+                                     time_budget=left, coverage_first=True,
+                                     echo=lambda row: _print_row("sweep ", row))
+            finally:
+                if executor:
+                    executor.shutdown(wait=True, cancel_futures=True)
+            sweep_wall = time.perf_counter() - ts
+            figs = sw.plot(a.out, prefix="sweep", fit_omegas=[1.0, 8.21]) if sw.runs else []
+            print(json.dumps({"sweep_runs": len(sw.runs), "sweep_skipped": sw.skipped, "sweep_wall_seconds": sweep_wall,
+                              "workers": a.workers, "natural_omega": sw.natural_omega, "figures": figs}), flush=True)
+    print(f"total {time.perf_counter() - t0:.1f} s", flush=True)
+    return 0
+
+
+def _plot_convergence(rows, path):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axs = plt.subplots(1, 2, figsize=(8, 3.2), dpi=110)
+    for k, w in enumerate(sorted({r["omega"] for r in rows})):
+        rs = sorted((r for r in rows if r["omega"] == w), key=lambda r: r["dx"])
+        dx = [r["dx"] for r in rs]
+        axs[0].plot(dx, [r.get("amplitude_1", math.nan) for r in rs], f"C{k}o-", label=f"omega = {w:g}")
+        axs[1].plot(dx, [math.degrees(r.get("phase_lag_1", math.nan)) for r in rs], f"C{k}o-", label=f"omega = {w:g}")
+    axs[0].set_ylabel("A1 (N m)")
+    axs[1].set_ylabel("alpha1 (deg)")
+    for ax in axs:
+        ax.set_xlabel("dx (m)")
+        ax.legend(fontsize=7)
+        ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
