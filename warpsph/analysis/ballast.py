@@ -1,0 +1,161 @@
+"""Hydrostatics of the ballast ship (small and large heel) and its roll records.
+
+- :func:`hydrostatics`: upright draft, KB, BM, KG, free-surface correction and GM (m) of a case.
+- :func:`righting_lever`: the static GZ curve at large heel, the ballast water's surface level in
+  every tank (it meets the tank top once the tank is tilted far enough), the hull watertight.
+- :func:`capsize_time`: first time |roll| > 90 deg in a record.
+
+The free-surface correction is the classical one: a tank of free-surface width b (per metre of
+length) lowers GM by rho b^3 / 12 / Delta, whatever the tank's height, as long as its water
+neither meets the top nor bares the bottom.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass
+class Hydrostatics:
+    """Upright small-angle stability of a ballast case (lengths in m, masses in kg per metre)."""
+
+    case: int
+    H: float
+    """Height of the hull's G above the keel."""
+    mass: float
+    """Total mass: hull + ballast water."""
+    ballast: float
+    """Mass of ballast water."""
+    draft: float
+    """Upright draft T = mass / (rho0 B)."""
+    KB: float
+    """Centre of buoyancy above the keel, T/2."""
+    BM: float
+    """Metacentric radius B^2 / (12 T)."""
+    KG: float
+    """Centre of gravity of hull and (frozen) ballast water above the keel."""
+    FSC: float
+    """Free-surface correction sum(rho b^3 / 12) / mass."""
+    GM_solid: float
+    """KB + BM - KG: GM with the ballast water frozen."""
+    GM: float
+    """GM_solid - FSC: GM with the ballast water free."""
+
+
+def hydrostatics(case: int, H: float, *, params: dict | None = None, rho0: float = 1000.0) -> Hydrostatics:
+    """Small-angle stability of the ballast ship (see module docstring)."""
+    from ..scenes.ballast import ballast_tanks, reference_params, ship_mass
+
+    p = params if params is not None and "hull" in params and "numerics" in params else reference_params(params)
+    m = ship_mass(case, p, rho0)
+    tanks = ballast_tanks(case, p)
+    B = p["hull"]["beam"]
+    T = m["draft"]
+    kg_b = (tanks["tanks"][0][2] + 0.5 * tanks["water_depth"]) if tanks["tanks"] else 0.0
+    KG = (m["hull"] * H + m["ballast"] * kg_b) / m["total"]
+    fsc = sum(rho0 * (x1 - x0) ** 3 / 12.0 for (x0, x1, _, _) in tanks["tanks"]) / m["total"]
+    KB, BM = 0.5 * T, B * B / (12.0 * T)
+    return Hydrostatics(case=case, H=float(H), mass=m["total"], ballast=m["ballast"], draft=T, KB=KB, BM=BM, KG=KG,
+                        FSC=fsc, GM_solid=KB + BM - KG, GM=KB + BM - KG - fsc)
+
+
+# -- polygons (convex, counter-clockwise) ------------------------------------------------------------
+def _clip_below(poly: np.ndarray, level: float) -> np.ndarray:
+    """The part of a convex polygon with y <= level (Sutherland-Hodgman against one line)."""
+    out = []
+    n = len(poly)
+    for i in range(n):
+        a, b = poly[i], poly[(i + 1) % n]
+        ina, inb = a[1] <= level, b[1] <= level
+        if ina:
+            out.append(a)
+        if ina != inb:
+            s = (level - a[1]) / (b[1] - a[1])
+            out.append(a + s * (b - a))
+    return np.array(out) if out else np.zeros((0, 2))
+
+
+def _area_centroid(poly: np.ndarray):
+    if len(poly) < 3:
+        return 0.0, np.zeros(2)
+    x, y = poly[:, 0], poly[:, 1]
+    xs, ys = np.roll(x, -1), np.roll(y, -1)
+    cross = x * ys - xs * y
+    a = 0.5 * cross.sum()
+    if abs(a) < 1e-300:
+        return 0.0, poly.mean(axis=0)
+    cx = ((x + xs) * cross).sum() / (6 * a)
+    cy = ((y + ys) * cross).sum() / (6 * a)
+    return a, np.array([cx, cy])
+
+
+def _level_for_area(poly: np.ndarray, area: float) -> float:
+    lo, hi = poly[:, 1].min(), poly[:, 1].max()
+    full, _ = _area_centroid(poly)
+    if area >= full:
+        return hi
+    for _ in range(100):
+        mid = 0.5 * (lo + hi)
+        if _area_centroid(_clip_below(poly, mid))[0] < area:
+            lo = mid
+        else:
+            hi = mid
+    return 0.5 * (lo + hi)
+
+
+def _box(x0, x1, y0, y1):
+    return np.array([[x0, y0], [x1, y0], [x1, y1], [x0, y1]], dtype=float)
+
+
+def righting_lever(case: int, H: float, angles, *, params: dict | None = None, rho0: float = 1000.0,
+                   frozen: bool = False) -> np.ndarray:
+    """GZ (m) at each heel angle (rad, CCW): the static righting moment over (mass g), positive righting.
+
+    The hull section (watertight, deck included) sinks until it displaces the total mass; the
+    ballast water of each tank keeps its area with a horizontal surface inside the tilted tank
+    (``frozen``: it turns with the hull instead).
+    """
+    from ..scenes.ballast import ballast_tanks, reference_params, ship_mass
+
+    p = params if params is not None and "hull" in params and "numerics" in params else reference_params(params)
+    m = ship_mass(case, p, rho0)
+    tanks = ballast_tanks(case, p)
+    B, D = p["hull"]["beam"], p["hull"]["depth"]
+    hull = _box(-0.5 * B, 0.5 * B, -H, D - H)  # about G
+    depth = tanks["water_depth"]
+    gz = []
+    for th in np.atleast_1d(np.asarray(angles, dtype=float)):
+        c, s = math.cos(th), math.sin(th)
+        rot = np.array([[c, -s], [s, c]])
+        poly = hull @ rot.T
+        level = _level_for_area(poly, m["total"] / rho0)
+        _, cb = _area_centroid(_clip_below(poly, level))
+        moment = m["total"] * cb[0]  # buoyancy (mass units x g) at B, about G
+        for (x0, x1, y0, y1) in tanks["tanks"]:
+            tank = _box(x0, x1, y0 - H, y1 - H) @ rot.T
+            area = (x1 - x0) * depth
+            if frozen:
+                water = _box(x0, x1, y0 - H, y0 - H + depth) @ rot.T
+            else:
+                water = _clip_below(tank, _level_for_area(tank, area))
+            _, cw = _area_centroid(water)
+            moment -= rho0 * area * cw[0]
+        # CCW heel: a righting moment is clockwise (negative); GZ > 0 rights the ship
+        gz.append(-moment / m["total"] * (1.0 if th >= 0 else -1.0))
+    return np.array(gz)
+
+
+def capsize_time(times, roll, limit: float = 0.5 * math.pi) -> float | None:
+    """First time (s) |roll| exceeds ``limit`` (rad) in a record, linearly interpolated; None if never."""
+    t = np.asarray(times, dtype=float)
+    r = np.abs(np.asarray(roll, dtype=float))
+    over = np.flatnonzero(r > limit)
+    if len(over) == 0:
+        return None
+    k = int(over[0])
+    if k == 0:
+        return float(t[0])
+    return float(t[k - 1] + (limit - r[k - 1]) / (r[k] - r[k - 1]) * (t[k] - t[k - 1]))
