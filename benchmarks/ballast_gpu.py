@@ -1,0 +1,126 @@
+"""The paper's ballast study on a GPU: 3 cases x 4 heights of G, dx = 0.01 m, t = 10 s; and the flume.
+
+    python benchmarks/ballast_gpu.py --device cuda:0 --out DIR            # the full study
+    python benchmarks/ballast_gpu.py --device cpu --dx 0.04 --t-end 0.3 --out /tmp/b   # smoke test
+
+Writes under --out: ballast_table.csv (and .md), ballast_fig10.png, ballast_fig11.png, runs/ (series
+CSV and stats JSON of every run), flume.json and flume.png (wave height 2 to 3 m from the flap
+against linear wave-maker theory), probe.json (steps/s measured before the study, the time
+estimate). Runs share the GPU in --jobs processes; --time-budget stops starting new runs.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import multiprocessing as mp
+import os
+import sys
+import time
+from concurrent.futures import ProcessPoolExecutor, as_completed
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--device", default="cuda:0")
+    p.add_argument("--out", required=True)
+    p.add_argument("--dx", type=float, default=0.01)
+    p.add_argument("--t-end", type=float, default=10.0)
+    p.add_argument("--cases", default="1,2,3")
+    p.add_argument("--Hs", default="0.25,0.375,0.5,0.625")
+    p.add_argument("--jobs", type=int, default=None, help="concurrent runs (default 4 on CUDA, 1 on the CPU)")
+    p.add_argument("--flume-t-end", type=float, default=8.0, help="flume run length in s (0: no flume run)")
+    p.add_argument("--snapshot-dt", type=float, default=1.0)
+    p.add_argument("--time-budget", type=float, default=480.0, help="start no run after this many seconds")
+    a = p.parse_args(argv)
+
+    import warpsph as ws
+    from warpsph.sweeps_ballast import _flume_job, format_table, plot_flume, run_ballast
+
+    os.makedirs(os.path.join(a.out, "runs"), exist_ok=True)
+    cases = [int(c) for c in a.cases.split(",")]
+    Hs = [float(h) for h in a.Hs.split(",")]
+    jobs = a.jobs or (4 if a.device.startswith("cuda") else 1)
+    start = time.perf_counter()
+
+    # a short run first: compiles every kernel into the cache the workers share, and measures speed
+    probe_t = min(0.2, a.t_end)
+    pr = run_ballast(2, max(Hs), a.dx, a.device, t_end=probe_t, output_dt=probe_t / 4)
+    st = pr.stats
+    sps = st["steps"] / st["wall_seconds"]
+    steps_full = st["steps"] / probe_t * a.t_end
+    est = len(cases) * len(Hs) * steps_full / sps
+    probe = {"particles": st["particles"], "fluid_particles": st["fluid_particles"], "steps_per_second": sps,
+             "steps_per_simulated_second": st["steps"] / probe_t, "c0": st["c0"], "dx": a.dx,
+             "device": st["device"], "estimated_sequential_seconds": est, "jobs": jobs}
+    print(f"probe: {st['particles']} particles, {sps:.0f} steps/s on {st['device']}, "
+          f"{steps_full:.0f} steps per run; sequential estimate {est:.0f} s for {len(cases) * len(Hs)} runs, "
+          f"{jobs} at once", flush=True)
+    with open(os.path.join(a.out, "probe.json"), "w") as f:
+        json.dump(probe, f, indent=2)
+
+    ctx = mp.get_context("spawn")
+    runs, skipped, flume = [], [], None
+    with ProcessPoolExecutor(jobs, mp_context=ctx) as ex:
+        futures = {}
+        if a.flume_t_end > 0:
+            futures[ex.submit(_flume_job, dict(dx=a.dx, device=a.device, t_end=a.flume_t_end))] = "flume"
+        order = sorted(((c, h) for h in Hs for c in cases), key=lambda q: (-q[1], q[0]))
+        for c, h in order:
+            stem = os.path.join(a.out, "runs", f"case{c}_H{h:g}")
+            snap = a.snapshot_dt if (c in (2, 3) and h == max(Hs)) else None
+            kw = dict(case=c, H=h, dx=a.dx, device=a.device, t_end=a.t_end, output_dt=0.02,
+                      series_csv=stem + ".csv", stats_json=stem + ".json", snapshot_dt=snap)
+            from warpsph.sweeps_ballast import _run_job
+
+            futures[ex.submit(_run_job, kw)] = (c, h)
+        for fut in as_completed(futures):
+            tag = futures[fut]
+            if fut.cancelled():
+                skipped.append(tag)
+                continue
+            try:
+                r = fut.result()
+            except Exception as err:  # a run that blew up is reported, the study goes on
+                print(f"{tag}: FAILED: {err}", flush=True)
+                continue
+            if tag == "flume":
+                flume = r
+                print("flume:", json.dumps({k: {"height": v["height"], "ratio": v["ratio_to_linear"]}
+                                            for k, v in r["probes"].items()}), flush=True)
+            else:
+                runs.append(r)
+                print(json.dumps(r.row, default=float), flush=True)
+            if time.perf_counter() - start > a.time_budget:
+                for f2 in futures:
+                    f2.cancel()
+
+    sweep = ws.sweeps.BallastSweep(runs=runs, skipped=sorted(s for s in skipped if s != "flume"))
+    sweep.write_table(os.path.join(a.out, "ballast_table.csv"))
+    table = format_table(sweep.table())
+    with open(os.path.join(a.out, "ballast_table.md"), "w") as f:
+        f.write(table + "\n")
+    print(table)
+    if runs:
+        sweep.plot_roll(os.path.join(a.out, "ballast_fig10.png"), title=f"dx = {a.dx} m, {probe['device']}")
+        big = max(Hs)
+        if all(any(r.case == c and r.H == big for r in runs) for c in (2, 3)):
+            sweep.plot_snapshots(os.path.join(a.out, "ballast_fig11.png"), runs=((2, big), (3, big)))
+            import numpy as np
+
+            for c in (2, 3):  # the snapshots themselves, for other figures
+                r = sweep.run_at(c, big)
+                np.savez_compressed(os.path.join(a.out, "runs", f"case{c}_H{big:g}_snapshots.npz"),
+                                    **{f"t{t:g}_{k}": v for t, s in r.snapshots.items() for k, v in s.items()
+                                       if v is not None})
+    if flume:
+        with open(os.path.join(a.out, "flume.json"), "w") as f:
+            json.dump(flume, f, default=float)
+        plot_flume(flume, os.path.join(a.out, "flume.png"))
+    print(f"total {time.perf_counter() - start:.0f} s; skipped: {sweep.skipped}", flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,98 @@
+"""``warpsph ballast`` and ``warpsph ballast-sweep``: the ship carrying ballast water (paper 3.2)."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+
+from .cli import add_common, command, physics_args, physics_kwargs, run_kwargs, summary
+
+
+def _scene_kwargs(a) -> dict:
+    kw = physics_kwargs(a)
+    if kw.get("c0") is None:
+        kw.pop("c0")  # the reference case's c0
+    params = {}
+    if a.flap_ramp is not None:
+        params["flap"] = {"ramp_time": a.flap_ramp}
+    if params:
+        kw["params"] = params
+    return kw
+
+
+def _ship_args(p):
+    g = p.add_argument_group("ship (defaults: assets/ballast_ship.json)")
+    g.add_argument("--flap-ramp", type=float, default=None, help="ramp time of the flap in s (reference 1 s; 0: abrupt)")
+
+
+@command("ballast", "ship carrying ballast water in waves (paper 3.2): roll, heave, sway, capsize time")
+def cmd_ballast(argv):
+    p = argparse.ArgumentParser(prog="warpsph ballast", description=(
+        "One run of the paper's 2D ship in the flap wave tank: case 1 (no ballast), 2 (one big tank) or 3 "
+        "(four small tanks), G at --H m above the keel. Prints the largest roll and the capsize time; --csv "
+        "writes the series (roll in rad, heave, sway, hull loads, wave probes)."))
+    p.add_argument("--case", type=int, choices=[1, 2, 3], required=True)
+    p.add_argument("--H", type=float, required=True, help="height of G above the keel in m (paper: 0.25 to 0.625)")
+    add_common(p, t_end=10.0, dx=0.01)
+    _ship_args(p)
+    physics_args(p)
+    a = p.parse_args(argv)
+    import numpy as np
+
+    import warpsph as ws
+
+    scene = ws.scenes.ballast_ship(case=a.case, H=a.H, dx=a.dx, **_scene_kwargs(a))
+    kw = run_kwargs(a)
+    if kw.get("output_dt") is None:
+        kw["output_dt"] = 0.02
+    res = ws.run(scene, t_end=a.t_end, **kw)
+    roll = res.series["roll"]
+    summary(res, {"case": a.case, "H": a.H, "max_abs_roll_deg": float(np.degrees(np.max(np.abs(roll)))),
+                  "final_roll_deg": float(np.degrees(roll[-1])), "capsized_at": res.capsized_at,
+                  "GM": scene.params["hydrostatics"]["GM"], "GM_solid": scene.params["hydrostatics"]["GM_solid"]})
+
+
+@command("ballast-sweep", "the paper's ballast study: table (case x H) and figs. 10 and 11")
+def cmd_ballast_sweep(argv):
+    p = argparse.ArgumentParser(prog="warpsph ballast-sweep", description=(
+        "Runs cases x H of the ballast ship; writes ballast_table.csv, ballast_fig10.png (roll against time), "
+        "ballast_fig11.png (cases 2 and 3 at the largest H) and per-run series and stats under --out."))
+    p.add_argument("--cases", default="1,2,3", help="comma-separated cases (default 1,2,3)")
+    p.add_argument("--Hs", default="0.25,0.375,0.5,0.625", help="comma-separated heights of G in m")
+    p.add_argument("--out", default="ballast_out", help="output directory (default ballast_out)")
+    p.add_argument("--jobs", type=int, default=1, help="runs at once, in separate processes (default 1)")
+    p.add_argument("--snapshot-dt", type=float, default=2.0, help="fig. 11 snapshot interval in s (default 2)")
+    p.add_argument("--time-budget", type=float, default=None, help="start no run after this many seconds")
+    add_common(p, t_end=10.0, dx=0.01)
+    _ship_args(p)
+    physics_args(p)
+    a = p.parse_args(argv)
+    import warpsph as ws
+    from .sweeps_ballast import format_table
+
+    cases = [int(c) for c in a.cases.split(",")]
+    Hs = [float(h) for h in a.Hs.split(",")]
+    os.makedirs(a.out, exist_ok=True)
+    snaps = {(c, max(Hs)): a.snapshot_dt for c in (2, 3) if c in cases}
+    executor = None
+    if a.jobs > 1:
+        import multiprocessing as mp
+        from concurrent.futures import ProcessPoolExecutor
+
+        executor = ProcessPoolExecutor(a.jobs, mp_context=mp.get_context("spawn"))
+    kw = dict(cfl=a.cfl)
+    sweep = ws.sweeps.ballast(cases, Hs, dx=a.dx, device=a.device, t_end=a.t_end, output_dt=a.output_dt or 0.02,
+                              csv=os.path.join(a.out, "ballast_table.csv"), series_dir=os.path.join(a.out, "runs"),
+                              scene_kwargs=_scene_kwargs(a), snapshots=snaps, executor=executor,
+                              echo=None if a.quiet else (lambda r: print(json.dumps(r, default=float), flush=True)),
+                              time_budget=a.time_budget, **kw)
+    if executor:
+        executor.shutdown()
+    sweep.plot_roll(os.path.join(a.out, "ballast_fig10.png"), title=f"dx = {a.dx} m, {a.device}")
+    if all(any(r.case == c and r.H == max(Hs) for r in sweep.runs) for c in (2, 3)):
+        sweep.plot_snapshots(os.path.join(a.out, "ballast_fig11.png"), runs=((2, max(Hs)), (3, max(Hs))))
+    print(format_table(sweep.table()))
+    if sweep.skipped:
+        print(f"skipped (time budget): {sweep.skipped}")

@@ -1,0 +1,373 @@
+"""The paper's ballast study (sec. 3.2): cases x heights of G, the table and figs. 10 and 11.
+
+``ws.sweeps.ballast(cases, Hs, ...)`` runs :func:`warpsph.scenes.ballast_ship` for every pair and
+returns a :class:`BallastSweep`: ``table()`` (case, H, largest |roll|, capsize time, particles,
+steps, wall time), ``plot_roll(path)`` (fig. 10: roll against time, three cases per panel, one
+panel per H) and ``plot_snapshots(path)`` (fig. 11: the particles of chosen runs at chosen times).
+"""
+
+from __future__ import annotations
+
+import csv as _csv
+import json
+import math
+import os
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+COLUMNS = ["case", "H", "max_roll_deg", "capsized_at", "final_roll_deg", "max_heave", "max_sway", "fluid_particles",
+           "wall_particles", "steps", "wall_seconds", "steps_per_second", "device", "dx", "t_end"]
+
+
+@dataclass
+class BallastRun:
+    """One run of the study (host data only, so that it crosses process boundaries)."""
+
+    case: int
+    H: float
+    times: np.ndarray
+    """Output times (s)."""
+    roll: np.ndarray
+    """Roll angle (rad, CCW positive)."""
+    heave: np.ndarray
+    """Heave of G (m from the start)."""
+    sway: np.ndarray
+    """Sway of G (m from the start)."""
+    capsized_at: float | None
+    """First time |roll| > 90 deg (s), or None."""
+    stats: dict
+    """The run's stats (particles, steps, wall_seconds, device...)."""
+    snapshots: dict = field(default_factory=dict)
+    """{t: {"fluid": (n, 2), "hull": (m, 2), "pose": (3,)}} at the snapshot times, when asked for."""
+
+    @property
+    def row(self) -> dict:
+        s = self.stats
+        wall = float(s.get("wall_seconds", float("nan")))
+        return {"case": self.case, "H": self.H, "max_roll_deg": float(np.degrees(np.nanmax(np.abs(self.roll)))),
+                "capsized_at": self.capsized_at, "final_roll_deg": float(np.degrees(self.roll[-1])),
+                "max_heave": float(np.nanmax(np.abs(self.heave))), "max_sway": float(np.nanmax(np.abs(self.sway))),
+                "fluid_particles": s.get("fluid_particles"), "wall_particles": s.get("wall_particles"),
+                "steps": s.get("steps"), "wall_seconds": wall,
+                "steps_per_second": (s.get("steps", 0) / wall) if wall > 0 else float("nan"),
+                "device": s.get("device"), "dx": s.get("dx"), "t_end": float(self.times[-1])}
+
+
+class _Snapshots:
+    """Frame writer that keeps the fluid and hull particle positions every ``dt`` seconds."""
+
+    def __init__(self, dt: float):
+        self.dt = dt
+        self.frames: dict[float, dict] = {}
+
+    def open(self, scene, solver):
+        g = next(g for g in scene.wall_groups if g.name == "hull")
+        self.n_fluid = scene.n_fluid
+        self.hull = slice(scene.n_fluid + g.start, scene.n_fluid + g.start + g.count)
+
+    def write(self, frame):
+        x = frame.x
+        q = frame.body_q
+        self.frames[round(frame.t, 9)] = {"fluid": x[:self.n_fluid, :2].astype(np.float32),
+                                          "hull": x[self.hull, :2].astype(np.float32),
+                                          "pose": None if q is None else np.asarray(q[0], dtype=float)}
+
+    def close(self):
+        pass
+
+
+def run_ballast(case: int, H: float, dx: float | None = None, device: str = "cpu", *, t_end: float = 10.0,
+                output_dt: float = 0.02, scene_kwargs: dict | None = None, series_csv: str | None = None,
+                snapshot_dt: float | None = None, stats_json: str | None = None, **run_kwargs) -> BallastRun:
+    """One ballast-ship run; ``snapshot_dt`` keeps particle snapshots, ``stats_json`` writes the row and stats."""
+    import warpsph as ws
+
+    scene = ws.scenes.ballast_ship(case=case, H=H, dx=dx, **(scene_kwargs or {}))
+    writers = [_Snapshots(snapshot_dt)] if snapshot_dt else []
+    res = ws.run(scene, t_end=t_end, device=device, output_dt=output_dt, csv=series_csv, writers=writers, **run_kwargs)
+    stats = {k: v for k, v in res.stats.items() if isinstance(v, (int, float, str, list, dict, type(None)))}
+    stats["hydrostatics"] = scene.params["hydrostatics"]
+    stats["thickened_walls"] = scene.params["thickened_walls"]
+    run = BallastRun(case=case, H=float(H), times=res.times, roll=res.series["roll"], heave=res.series["heave"],
+                     sway=res.series["sway"], capsized_at=res.capsized_at, stats=stats,
+                     snapshots=writers[0].frames if writers else {})
+    if stats_json:
+        with open(stats_json, "w") as f:
+            json.dump({"row": run.row, "stats": stats}, f, indent=2, default=float)
+    return run
+
+
+def _run_job(kwargs: dict) -> BallastRun:
+    # module-level so that process pools can pickle it
+    return run_ballast(**kwargs)
+
+
+@dataclass
+class BallastSweep:
+    runs: list[BallastRun]
+    skipped: list[tuple[int, float]] = field(default_factory=list)
+    """(case, H) pairs not run (time budget)."""
+
+    def table(self) -> list[dict]:
+        """One row per run, by H then case."""
+        return [r.row for r in sorted(self.runs, key=lambda r: (r.H, r.case))]
+
+    def run_at(self, case: int, H: float) -> BallastRun:
+        for r in self.runs:
+            if r.case == case and abs(r.H - H) < 1e-9:
+                return r
+        raise KeyError(f"no run for case {case}, H = {H}")
+
+    def write_table(self, path):
+        write_table(path, self.table())
+
+    def plot_roll(self, path, *, title: str = "") -> str:
+        """Fig. 10: roll (deg) against time, the cases in each panel, one panel per H."""
+        return plot_roll(self.runs, path, title=title)
+
+    def plot_snapshots(self, path, *, runs=((2, 0.625), (3, 0.625)), times=None) -> str:
+        """Fig. 11: particles of ``runs`` (case, H) at ``times`` (default: every snapshot, up to 4)."""
+        return plot_snapshots([self.run_at(c, h) for c, h in runs], path, times=times)
+
+
+def ballast(cases=(1, 2, 3), Hs=(0.25, 0.375, 0.5, 0.625), dx: float | None = None, device: str = "cpu", *,
+            t_end: float = 10.0, output_dt: float = 0.02, csv: str | None = None, series_dir: str | None = None,
+            scene_kwargs: dict | None = None, snapshots: dict | None = None, executor=None, echo=None,
+            time_budget: float | None = None, **run_kwargs) -> BallastSweep:
+    """The ballast ship for every case in ``cases`` and every H in ``Hs`` (m).
+
+    ``dx`` (m, default the reference 0.01); ``scene_kwargs`` go to
+    :func:`warpsph.scenes.ballast_ship` (params, c0...); other keywords go to :func:`warpsph.run`.
+    ``csv``: the table, a row written as each run ends. ``series_dir``: each run's series as
+    ``case<C>_H<H>.csv`` and its stats as ``case<C>_H<H>.json``. ``snapshots``: {(case, H): dt} runs
+    whose particles are kept every dt seconds (fig. 11). ``executor``: runs concurrently (e.g. a
+    process pool; on one GPU several small runs share the device). ``time_budget`` (s): start no run
+    after this much wall time.
+    """
+    cases = [int(c) for c in np.atleast_1d(cases)]
+    Hs = [float(h) for h in np.atleast_1d(Hs)]
+    for c in cases:
+        if c not in (1, 2, 3):
+            raise ValueError(f"cases={cases}: {c} is not a ballast case (1, 2 or 3)")
+    if not Hs or any(not (math.isfinite(h) and h > 0) for h in Hs):
+        raise ValueError(f"Hs={Hs} must be one or more positive heights of G above the keel (m)")
+    if series_dir:
+        os.makedirs(series_dir, exist_ok=True)
+    snapshots = {(int(c), float(h)): float(dt) for (c, h), dt in (snapshots or {}).items()}
+
+    def job(c, h):
+        stem = os.path.join(series_dir, f"case{c}_H{h:g}") if series_dir else None
+        return dict(case=c, H=h, dx=dx, device=device, t_end=t_end, output_dt=output_dt, scene_kwargs=scene_kwargs,
+                    series_csv=stem + ".csv" if stem else None, stats_json=stem + ".json" if stem else None,
+                    snapshot_dt=next((dt for (cc, hh), dt in snapshots.items() if cc == c and abs(hh - h) < 1e-9),
+                                     None), **run_kwargs)
+
+    # the runs whose outcome the paper states most sharply first, so a cut-short sweep keeps them
+    pairs = sorted(((c, h) for h in Hs for c in cases), key=lambda p: (-p[1], p[0]))
+    start = time.perf_counter()
+    runs, skipped = [], []
+    out = open(csv, "w", newline="") if csv else None
+    writer = None
+    try:
+        if out:
+            writer = _csv.DictWriter(out, fieldnames=COLUMNS, extrasaction="ignore")
+            writer.writeheader()
+            out.flush()
+
+        def done(r: BallastRun):
+            runs.append(r)
+            if writer:
+                writer.writerow(r.row)
+                out.flush()
+            if echo:
+                echo(r.row)
+
+        def out_of_time():
+            return time_budget is not None and time.perf_counter() - start > time_budget
+
+        if executor is None:
+            for c, h in pairs:
+                if out_of_time():
+                    skipped.append((c, h))
+                    continue
+                done(run_ballast(**job(c, h)))
+        else:
+            from concurrent.futures import as_completed
+
+            futures = {executor.submit(_run_job, job(c, h)): (c, h) for c, h in pairs}
+            for fut in as_completed(futures):
+                if fut.cancelled():
+                    skipped.append(futures[fut])
+                    continue
+                done(fut.result())
+                if out_of_time():
+                    for f in futures:
+                        f.cancel()
+    finally:
+        if out:
+            out.close()
+    return BallastSweep(runs=runs, skipped=sorted(skipped))
+
+
+def write_table(path, rows: list[dict]):
+    """The study's table as CSV."""
+    with open(path, "w", newline="") as f:
+        w = _csv.DictWriter(f, fieldnames=COLUMNS, extrasaction="ignore")
+        w.writeheader()
+        for r in rows:
+            w.writerow(r)
+
+
+def format_table(rows: list[dict]) -> str:
+    """The table as Markdown: case x H, largest |roll| and capsize time."""
+    lines = ["| H (m) | case | largest abs(roll) (deg) | capsized at (s) | particles (fluid + wall) | steps | wall time (s) |",
+             "|---|---|---|---|---|---|---|"]
+    for r in rows:
+        cap = "-" if r["capsized_at"] is None else f"{r['capsized_at']:.2f}"
+        lines.append(f"| {r['H']:g} | {r['case']} | {r['max_roll_deg']:.1f} | {cap} | "
+                     f"{r['fluid_particles']} + {r['wall_particles']} | {r['steps']} | {r['wall_seconds']:.1f} |")
+    return "\n".join(lines)
+
+
+def _pyplot():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+CASE_STYLE = {1: ("k", "case 1: no ballast"), 2: ("tab:red", "case 2: one big tank"),
+              3: ("tab:blue", "case 3: four small tanks")}
+
+
+def plot_roll(runs: list[BallastRun], path, *, title: str = "") -> str:
+    """Fig. 10 of the paper: roll (deg) against t, one panel per H, the three cases in each."""
+    plt = _pyplot()
+    Hs = sorted({r.H for r in runs})
+    fig, axes = plt.subplots(len(Hs), 1, figsize=(7.0, 2.2 * len(Hs) + 0.4), sharex=True, squeeze=False)
+    for ax, H in zip(axes[:, 0], Hs):
+        for r in sorted((r for r in runs if abs(r.H - H) < 1e-9), key=lambda r: r.case):
+            color, label = CASE_STYLE[r.case]
+            ax.plot(r.times, np.degrees(r.roll), color=color, lw=1.2, label=label)
+            if r.capsized_at is not None:
+                ax.axvline(r.capsized_at, color=color, ls=":", lw=0.8)
+        ax.axhline(90, color="0.6", lw=0.6, ls="--")
+        ax.axhline(-90, color="0.6", lw=0.6, ls="--")
+        ax.set_ylabel("roll (deg)")
+        ax.set_title(f"H = {H:g} m", fontsize=9, loc="left")
+        ax.grid(alpha=0.3)
+    axes[0, 0].legend(fontsize=7, loc="upper left")
+    axes[-1, 0].set_xlabel("t (s)")
+    if title:
+        fig.suptitle(title, fontsize=9)
+    fig.tight_layout()
+    fig.savefig(path, dpi=130)
+    plt.close(fig)
+    return str(path)
+
+
+def plot_snapshots(runs: list[BallastRun], path, *, times=None, window: float = 1.3) -> str:
+    """Fig. 11: the particles near the hull, one column per run, one row per time; ballast water red."""
+    plt = _pyplot()
+    if times is None:
+        common = sorted(set.intersection(*(set(r.snapshots) for r in runs))) if runs else []
+        times = common[:: max(1, int(math.ceil(len(common) / 4)))][:4] if common else []
+    if not times:
+        raise ValueError("the runs hold no snapshots: pass snapshots={(case, H): dt} to ws.sweeps.ballast")
+    fig, axes = plt.subplots(len(times), len(runs), figsize=(3.6 * len(runs), 2.3 * len(times)), squeeze=False)
+    for j, r in enumerate(runs):
+        for i, t in enumerate(times):
+            ax = axes[i, j]
+            snap = r.snapshots[min(r.snapshots, key=lambda s: abs(s - t))]
+            f, hull, q = snap["fluid"], snap["hull"], snap["pose"]
+            xc = float(q[0]) if q is not None else float(hull[:, 0].mean())
+            inside = _inside_hull(f, hull)
+            near = np.abs(f[:, 0] - xc) < window
+            ax.scatter(f[near & ~inside, 0], f[near & ~inside, 1], s=0.6, c="tab:blue", lw=0)
+            ax.scatter(f[near & inside, 0], f[near & inside, 1], s=1.2, c="tab:red", lw=0)
+            ax.scatter(hull[:, 0], hull[:, 1], s=0.6, c="0.3", lw=0)
+            roll = "" if q is None else f", roll {math.degrees(q[2]):.0f} deg"
+            ax.set_title(f"case {r.case}, H = {r.H:g} m, t = {t:.1f} s{roll}", fontsize=8)
+            ax.set_xlim(xc - window, xc + window)
+            ax.set_ylim(0.0, 1.4)
+            ax.set_aspect("equal")
+            ax.tick_params(labelsize=6)
+    fig.tight_layout()
+    fig.savefig(path, dpi=150)
+    plt.close(fig)
+    return str(path)
+
+
+def _inside_hull(fluid: np.ndarray, hull: np.ndarray) -> np.ndarray:
+    # the hull's particles span its outline: fluid inside their convex hull is ballast water
+    from matplotlib.path import Path
+    from scipy.spatial import ConvexHull
+
+    h = ConvexHull(hull)
+    return Path(hull[h.vertices]).contains_points(fluid)
+
+
+def run_flume(dx: float | None = None, device: str = "cpu", *, t_end: float = 8.0, window=None,
+              output_dt: float = 0.01, scene_kwargs: dict | None = None, **run_kwargs) -> dict:
+    """The wave flume of the study without the ship; the wave height at each probe against Biesel.
+
+    ``window`` (t0, t1): the averaging window (s), by default from one period after the wave front
+    (travelling at the group velocity, after the flap's ramp) has passed the farthest probe, to the
+    end. Returns a dict of host data: times, elevations by probe, measured and linear heights,
+    stats.
+    """
+    import warpsph as ws
+    from .analysis.waves import flap_wave, wave_height
+
+    scene = ws.scenes.wave_flume(dx=dx, **(scene_kwargs or {}))
+    p = scene.params["reference"]
+    flap, tank = p["flap"], p["tank"]
+    theory = flap_wave(math.radians(flap["amplitude_deg"]), flap["period"], tank["water_depth"],
+                       hinge_height=flap["hinge_height"])
+    probes = scene.params["probes"]
+    if window is None:
+        t0 = flap["ramp_time"] + max(probes) / theory.group_velocity + flap["period"]
+        window = (t0, t_end)
+    if window[1] - window[0] < flap["period"]:
+        raise ValueError(f"t_end={t_end} s leaves less than one wave period after the front passed "
+                         f"the probes (window {window}); run longer")
+    res = ws.run(scene, t_end=t_end, device=device, output_dt=output_dt, **run_kwargs)
+    out = {"times": res.times.tolist(), "window": list(window), "theory": theory.__dict__,
+           "stats": {k: v for k, v in res.stats.items() if isinstance(v, (int, float, str))}, "probes": {}}
+    for x in probes:
+        name = f"eta_{x:g}"
+        eta = res.series[name] - tank["water_depth"]
+        h = wave_height(res.times, eta, flap["period"], t_start=window[0], t_end=window[1])
+        out["probes"][name] = {"x": x, "elevation": eta.tolist(), "height": h,
+                               "ratio_to_linear": h / theory.height}
+    return out
+
+
+def _flume_job(kwargs: dict) -> dict:
+    return run_flume(**kwargs)
+
+
+def plot_flume(flume: dict, path) -> str:
+    """Elevation at each probe against time, with the linear wave height (Biesel) as a band."""
+    plt = _pyplot()
+    t = np.asarray(flume["times"])
+    H = flume["theory"]["height"]
+    fig, axes = plt.subplots(len(flume["probes"]), 1, figsize=(7, 1.8 * len(flume["probes"]) + 0.5), sharex=True,
+                             squeeze=False)
+    for ax, (name, pr) in zip(axes[:, 0], flume["probes"].items()):
+        ax.plot(t, 1000 * np.asarray(pr["elevation"]), lw=1)
+        ax.axhspan(-500 * H, 500 * H, color="0.85", zorder=0, label=f"linear theory H = {1000 * H:.1f} mm")
+        ax.axvspan(*flume["window"], color="tab:green", alpha=0.08)
+        ax.set_ylabel("elevation (mm)")
+        ax.set_title(f"x = {pr['x']:g} m: measured H = {1000 * pr['height']:.1f} mm "
+                     f"({pr['ratio_to_linear']:.2f} of linear)", fontsize=8, loc="left")
+    axes[0, 0].legend(fontsize=7, loc="upper left")
+    axes[-1, 0].set_xlabel("t (s)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=130)
+    plt.close(fig)
+    return str(path)
