@@ -369,3 +369,7 @@ def plot_sloshing_sweep(table: dict, prefix: str, *, natural_omega: float | None
     ax.plot(w, w, "k:", lw=0.8, label="varpi = omega")
     finish(fig, ax, "second_omega", "second frequency varpi (rad/s)")
     return paths
+
+
+# the ballast study of the paper's section 3.2 lives in its own module
+from .sweeps_ballast import BallastRun, BallastSweep, ballast, run_ballast  # noqa: E402,F401
