@@ -21,6 +21,52 @@ import time
 from concurrent.futures import ProcessPoolExecutor, as_completed
 
 
+def floating_checks(dx: float, device: str) -> dict:
+    """The rigid-body checks of tests/test_rigid.py, with their numbers: drafts, buoyancy, righting."""
+    import numpy as np
+
+    import warpsph as ws
+    from warpsph.scenes.floating import archimedes_draft, box_metacentric_height, boxes_in_tank
+
+    out = {"dx": dx, "device": device}
+    w, hgt, mass, depth = 0.24, 0.2, 19.2, 0.3
+    exact = archimedes_draft(mass, w)
+    for start in (0.04, 0.12):
+        box = dict(name="box", x=1.0, draft=start, width=w, height=hgt, mass=mass, dofs=("y",))
+        sc = boxes_in_tank(dx, boxes=[box], tank_length=2.0, depth=depth, c0=15.0, damping=0.6,
+                           elevation_probes={"l": 0.7, "r": 1.3})
+        res = ws.run(sc, t_end=2.5, output_dt=0.02, device=device)
+        late = res.times >= 1.5
+        level = 0.5 * (res.series["l"] + res.series["r"])
+        draft = float(np.mean(level[late] - (res.series["box.y"][late] - 0.5 * hgt)))
+        out[f"draft_from_{start}"] = {"draft": draft, "archimedes": exact, "error": draft / exact - 1.0,
+                                      "fy_over_weight": float(np.mean(res.series["box.fy"][late]) / (mass * 9.81)),
+                                      "particles": res.stats["particles"], "steps": res.stats["steps"],
+                                      "wall_seconds": res.stats["wall_seconds"]}
+    sc = boxes_in_tank(dx, boxes=[dict(name="box", x=0.5, draft=depth - 0.04, width=w, height=hgt, mass=mass,
+                                       dofs=())], tank_length=1.0, depth=depth, c0=15.0)
+    res = ws.run(sc, t_end=0.5, output_dt=0.05, device=device)
+    late = res.times >= 0.2
+    b = 1000 * 9.81 * w * hgt
+    out["locked_submerged"] = {"fy_over_buoyancy": float(np.mean(res.series["box.fy"][late]) / b),
+                               "fx_over_buoyancy": float(np.mean(res.series["box.fx"][late]) / b),
+                               "moved": float(np.ptp(res.series["box.y"]) + np.ptp(res.series["box.x"]))}
+    width, height, draft, kg, heel = 0.4, 0.2, 0.08, 0.06, 0.1
+    m = 1000 * width * draft
+    inertia = m * (width**2 + height**2) / 12
+    gm = box_metacentric_height(width, draft, kg)
+    sc = boxes_in_tank(dx, boxes=[dict(name="hull", x=1.0, draft=draft, width=width, height=height, mass=m,
+                                       inertia=inertia, kg=kg, roll=heel, primary=True)],
+                       tank_length=2.0, depth=depth, c0=15.0, damping=0.6)
+    res = ws.run(sc, t_end=2.0, output_dt=0.01, device=device)
+    r, t = res.series["roll"], res.times
+    out["righting"] = {"GM": gm, "heel0": heel, "first_upright_s": float(t[np.argmax(r < 0)]),
+                       "period_without_added_inertia_s": 2 * math.pi * math.sqrt(inertia / (m * 9.81 * gm)),
+                       "min_roll": float(r.min()), "mean_roll_after_1.2s": float(np.mean(r[t >= 1.2])),
+                       "max_abs_roll_after_1.2s": float(np.max(np.abs(r[t >= 1.2])))}
+    return out
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--device", default="cuda:0")
@@ -33,7 +79,17 @@ def main(argv=None):
     p.add_argument("--flume-t-end", type=float, default=8.0, help="flume run length in s (0: no flume run)")
     p.add_argument("--snapshot-dt", type=float, default=1.0)
     p.add_argument("--time-budget", type=float, default=480.0, help="start no run after this many seconds")
+    p.add_argument("--checks-only", action="store_true",
+                   help="only the floating-box checks (Archimedes, buoyancy, righting) at --checks-dx, into checks.json")
+    p.add_argument("--checks-dx", type=float, default=0.02, help="dx of the floating-box checks (default 0.02)")
     a = p.parse_args(argv)
+    if a.checks_only:
+        os.makedirs(a.out, exist_ok=True)
+        checks = floating_checks(a.checks_dx, a.device)
+        with open(os.path.join(a.out, "checks.json"), "w") as f:
+            json.dump(checks, f, indent=2, default=float)
+        print(json.dumps(checks, indent=2, default=float))
+        return 0
 
     import warpsph as ws
     from warpsph.sweeps_ballast import _flume_job, format_table, plot_flume, run_ballast

@@ -9,7 +9,7 @@ import importlib
 
 # each scene's module is imported on first use, so that a scene never loads another's features
 _SCENES = {"dam_break": ".dam_break", "hydrostatic_tank": ".hydrostatic", "sloshing_tank": ".sloshing",
-           "ballast_ship": ".ballast"}
+           "ballast_ship": ".ballast", "wave_flume": ".ballast", "boxes_in_tank": ".floating"}
 
 
 def __getattr__(name):
