@@ -96,3 +96,42 @@ def cmd_ballast_sweep(argv):
     print(format_table(sweep.table()))
     if sweep.skipped:
         print(f"skipped (time budget): {sweep.skipped}")
+
+
+@command("ballast-hydrostatics", "the ballast ship's stability: GM with and without free surfaces, GZ curves")
+def cmd_ballast_hydrostatics(argv):
+    p = argparse.ArgumentParser(prog="warpsph ballast-hydrostatics", description=(
+        "Small-angle stability (draft, KG, free-surface correction, GM) of every case and H of the reference "
+        "ship, the angles where GZ changes sign, and with --plot the static GZ curves."))
+    p.add_argument("--Hs", default="0.25,0.375,0.5,0.625", help="comma-separated heights of G in m")
+    p.add_argument("--plot", default=None, metavar="PNG", help="write the GZ curves")
+    p.add_argument("--dx", type=float, default=None,
+                   help="the geometry as a run at this dx builds it (walls wet on both sides thickened, h = 1.3 dx)")
+    a = p.parse_args(argv)
+    import numpy as np
+
+    from .analysis.ballast import hydrostatics, righting_lever
+    from .scenes.ballast import reference_params, resolve_walls
+
+    prm = reference_params()
+    if a.dx:
+        prm, changed = resolve_walls(prm, a.dx, 1.3 * a.dx)
+        print(f"dx = {a.dx} m: walls changed {changed}")
+
+    Hs = [float(h) for h in a.Hs.split(",")]
+    ang = np.radians(np.arange(0.0, 90.01, 0.5))
+    print("| H (m) | case | draft (m) | KG (m) | FSC (m) | GM frozen (m) | GM free (m) | GZ > 0 for heel (deg) | max GZ (cm) at (deg) |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for H in Hs:
+        for c in (1, 2, 3):
+            h = hydrostatics(c, H, params=prm)
+            gz = righting_lever(c, H, ang, params=prm)
+            pos = ang[1:][gz[1:] > 0]
+            span = "none" if len(pos) == 0 else f"{math.degrees(pos.min()):.1f} to {math.degrees(pos.max()):.1f}"
+            k = int(np.argmax(gz))
+            print(f"| {H:g} | {c} | {h.draft:.3f} | {h.KG:.3f} | {h.FSC:.3f} | {h.GM_solid:.3f} | {h.GM:.3f} | "
+                  f"{span} | {100 * gz[k]:.1f} at {math.degrees(ang[k]):.0f} |")
+    if a.plot:
+        from .sweeps_ballast import plot_righting_levers
+
+        print(plot_righting_levers(a.plot, Hs=Hs, params=prm))

@@ -371,3 +371,26 @@ def plot_flume(flume: dict, path) -> str:
     fig.savefig(path, dpi=130)
     plt.close(fig)
     return str(path)
+
+
+def plot_righting_levers(path, *, Hs=(0.25, 0.375, 0.5, 0.625), cases=(1, 2, 3), params=None) -> str:
+    """Static GZ curves (free ballast water, watertight hull) of every case, one panel per H."""
+    from .analysis.ballast import righting_lever
+
+    plt = _pyplot()
+    ang = np.radians(np.linspace(0.0, 90.0, 181))
+    fig, axes = plt.subplots(1, len(Hs), figsize=(3.0 * len(Hs), 2.8), sharey=True, squeeze=False)
+    for ax, H in zip(axes[0], Hs):
+        for c in cases:
+            color, label = CASE_STYLE[c]
+            ax.plot(np.degrees(ang), 100 * righting_lever(c, H, ang, params=params), color=color, lw=1.2, label=label)
+        ax.axhline(0, color="0.5", lw=0.6)
+        ax.set_title(f"H = {H:g} m", fontsize=9)
+        ax.set_xlabel("heel (deg)")
+        ax.grid(alpha=0.3)
+    axes[0, 0].set_ylabel("GZ (cm)")
+    axes[0, 0].legend(fontsize=6)
+    fig.tight_layout()
+    fig.savefig(path, dpi=130)
+    plt.close(fig)
+    return str(path)
