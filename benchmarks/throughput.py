@@ -24,22 +24,30 @@ import numpy as np
 import warpsph as ws
 
 
-def neighbours_per_particle(scene, sample: int = 20000) -> float:
-    from warpsph.neighbours import neighbour_lists
+def neighbours_per_particle(scene, device: str) -> float:
+    """Mean number of neighbours (r < 2h, walls included) of the fluid particles."""
+    import warp as wp
 
-    x = np.concatenate([scene.fluid_x, scene.wall_x])[:, : scene.dim]
-    rng = np.random.default_rng(0)
-    # count around a sample of fluid particles only, on the CPU (cheap and exact)
-    if scene.n_particles > 400_000:
-        return float("nan")
-    lists = neighbour_lists(x, 2.0 * scene.h, device="cpu")
-    idx = rng.choice(scene.n_fluid, size=min(sample, scene.n_fluid), replace=False)
-    return float(np.mean([len(lists[i]) for i in idx]))
+    from warpsph.kernels.neighbours import count_neighbours
+    from warpsph.neighbours import grid_dims
+
+    x = np.concatenate([scene.fluid_x, scene.wall_x]).astype(np.float32)
+    d = wp.get_device(device)
+    xa = wp.array(x, dtype=wp.vec3, device=d)
+    r = 2.0 * scene.h
+    grid = wp.HashGrid(*grid_dims(x.min(0), x.max(0), r, scene.dim), device=d)
+    grid.build(xa, r)
+    count = wp.zeros(len(x), dtype=wp.int32, device=d)
+    wp.launch(count_neighbours, dim=len(x), inputs=[grid.id, xa, r, count], device=d)
+    return float(count.numpy()[: scene.n_fluid].mean())
 
 
 def time_steps(scene, device: str, *, steps: int, block: int | None = None, graph: bool | None = None,
-               solver_options: dict | None = None) -> dict:
-    """Seconds for ``steps`` steps of the solver on ``device`` after a warm-up."""
+               solver_options: dict | None = None, cell_factor: float = 1.0, reorder_every: int = 0) -> dict:
+    """Seconds for ``steps`` steps of the solver on ``device`` after a warm-up.
+
+    With ``reorder_every`` the fluid is sorted by cell between blocks, as ``ws.run`` does.
+    """
     import warp as wp
 
     from warpsph.solver import Model, Solver
@@ -49,7 +57,7 @@ def time_steps(scene, device: str, *, steps: int, block: int | None = None, grap
     block = block or (32 if dev.is_cuda else 4)
     use_graph = dev.is_cuda if graph is None else graph
     with wp.ScopedDevice(dev):
-        model = Model(scene, dev)
+        model = Model(scene, dev, cell_factor=cell_factor)
         solver = Solver(model, **(solver_options or {}))
         a, b = solver.make_state(), solver.make_state()
         solver.initialize(a)
@@ -73,19 +81,25 @@ def time_steps(scene, device: str, *, steps: int, block: int | None = None, grap
             else:
                 pairs(block // 2)
 
+        if reorder_every:
+            solver.reorder(a)
         launch()
         wp.synchronize_device(dev)
         n_blocks = max(1, int(math.ceil(steps / block)))
+        every = max(1, reorder_every // block) if reorder_every else 0
         t0 = time.perf_counter()
-        for _ in range(n_blocks):
+        for k in range(n_blocks):
             launch()
+            if every and (k + 1) % every == 0:
+                solver.reorder(a)
         wp.synchronize_device(dev)
         seconds = time.perf_counter() - t0
         done = n_blocks * block
         clock = solver.clock.numpy()
         return {"steps": done, "seconds": seconds, "steps_per_s": done / seconds,
                 "particle_steps_per_s": done * scene.n_particles / seconds, "dt": float(clock[2]),
-                "device": str(dev) + (f" ({dev.name})" if dev.is_cuda else ""), "graph": g is not None}
+                "device": str(dev) + (f" ({dev.name})" if dev.is_cuda else ""), "graph": g is not None,
+                "tiled": solver.tiled, "cell_factor": cell_factor, "reorder_every": reorder_every}
 
 
 def _target():
@@ -95,33 +109,45 @@ def _target():
 
 
 def cases(device_is_cuda: bool, only: list[str] | None):
-    # (name, scene factory, steps to time)
+    """(name, scene factory, steps to time, variants); a variant is (label, time_steps keywords)."""
+    plain = ("thread per particle", dict(solver_options={"tiled": False}))
+    if device_is_cuda:
+        big = [plain, ("cell h", dict(solver_options={"tiled": False}, cell_factor=0.5)),
+               ("reordered", dict(solver_options={"tiled": False}, reorder_every=256)),
+               ("cell h, reordered", dict(solver_options={"tiled": False}, cell_factor=0.5, reorder_every=256))]
+        small = [plain, ("tiled", dict(solver_options={"tiled": True})),
+                 ("tiled, cell h", dict(solver_options={"tiled": True}, cell_factor=0.5))]
+    else:
+        big = small = [("default", {})]
     out = []
     sizes_2d = [250_000, 1_000_000, 4_000_000] if device_is_cuda else [10_000, 40_000]
     for n in sizes_2d:
         res = int(round(math.sqrt(n / 2)))
         out.append((f"dambreak_2d_{n // 1000}k", lambda res=res: ws.scenes.dam_break(resolution=res),
-                    200 if device_is_cuda else 40))
+                    200 if device_is_cuda else 40, big))
     sizes_3d = [1_000_000, 4_000_000] if device_is_cuda else [20_000]
     for n in sizes_3d:
         res = int(round((n / 2) ** (1 / 3)))
         out.append((f"dambreak_3d_{n // 1000}k", lambda res=res: ws.scenes.dam_break(resolution=res, dim=3),
-                    100 if device_is_cuda else 10))
-    try:
-        ws.scenes.sloshing_tank
-        out.append(("sloshing_tank_dx0.002", lambda: ws.scenes.sloshing_tank(omega=4.0, dx=0.002),
-                    2000 if device_is_cuda else 100))
-    except AttributeError:
-        pass
-    try:
-        ws.scenes.ballast_ship
-        out.append(("ballast_ship_dx0.01", lambda: ws.scenes.ballast_ship(case=3, H=0.5, dx=0.01),
-                    1000 if device_is_cuda else 20))
-    except AttributeError:
-        pass
+                    100 if device_is_cuda else 10, big))
+    out.append(("sloshing_tank_dx0.002", lambda: ws.scenes.sloshing_tank(omega=4.0, dx=0.002),
+                4000 if device_is_cuda else 100, small))
+    out.append(("ballast_ship_dx0.01", lambda: ws.scenes.ballast_ship(case=3, H=0.5, dx=0.01),
+                2000 if device_is_cuda else 20, small if device_is_cuda else big))
+    out.append(("sloshing_batch_20", lambda: sloshing_batch(20), 2000 if device_is_cuda else 10,
+                small[1:] if device_is_cuda else big))
     if only:
         out = [c for c in out if any(o in c[0] for o in only)]
     return out
+
+
+def sloshing_batch(n: int):
+    """The paper's tank at n frequencies (1 to 10 rad/s) as one batched scene."""
+    from warpsph import batch
+
+    omegas = np.linspace(1.0, 10.0, n)
+    c0 = max(ws.scenes.sloshing_tank(omega=w, dx=0.002).c0 for w in omegas)
+    return batch.combine([ws.scenes.sloshing_tank(omega=w, dx=0.002, c0=c0) for w in omegas])
 
 
 def main(argv=None):
@@ -137,16 +163,19 @@ def main(argv=None):
     wp.init()
     is_cuda = wp.get_device(a.device).is_cuda
     rows = []
-    for name, make, steps in cases(is_cuda, a.only.split(",") if a.only else None):
+    for name, make, steps, variants in cases(is_cuda, a.only.split(",") if a.only else None):
+        t0 = time.perf_counter()
         scene = make()
-        r = time_steps(scene, a.device, steps=a.steps or steps)
-        nb = float("nan") if a.no_neighbours else neighbours_per_particle(scene)
-        row = {"case": name, "particles": scene.n_particles, "fluid": scene.n_fluid, "dx": scene.dx,
-               "neighbours": nb, **r}
-        rows.append(row)
-        print(json.dumps(row), flush=True)
-    keys = ["case", "particles", "fluid", "neighbours", "steps", "seconds", "steps_per_s", "particle_steps_per_s",
-            "device", "graph"]
+        build_s = time.perf_counter() - t0
+        nb = float("nan") if a.no_neighbours else neighbours_per_particle(scene, a.device)
+        for label, kw in variants:
+            r = time_steps(scene, a.device, steps=a.steps or steps, **kw)
+            row = {"case": name, "variant": label, "particles": scene.n_particles, "fluid": scene.n_fluid,
+                   "dx": scene.dx, "neighbours": nb, "build_s": build_s, **r}
+            rows.append(row)
+            print(json.dumps(row), flush=True)
+    keys = ["case", "variant", "particles", "fluid", "neighbours", "steps", "seconds", "steps_per_s",
+            "particle_steps_per_s", "device", "graph"]
     table = "| " + " | ".join(keys) + " |\n|" + "---|" * len(keys) + "\n"
     for r in rows:
         table += "| " + " | ".join(f"{r[k]:.4g}" if isinstance(r[k], float) else str(r[k]) for k in keys) + " |\n"

@@ -88,6 +88,7 @@ def run(
     block: int | None = None,
     graph: bool | None = None,
     reorder_every: int | None = None,
+    tuning: dict | None = None,
     writers: list | None = None,
     usd: str | None = None,
     usd_dt: float | None = None,
@@ -115,6 +116,8 @@ def run(
         dt_max: largest time step (s).
         block: steps launched between two looks at the clock (default 2 on the CPU, 32 on CUDA).
         graph: capture blocks of steps as CUDA graphs (default: on CUDA).
+        tuning: performance knobs that do not change the physics: ``cell_factor`` (hash-grid cell
+            over the kernel support, default 1), ``tiled`` and ``lanes`` (see :class:`warpsph.solver.Solver`).
         reorder_every: sort the fluid particles by grid cell every this many steps (default 256 on
             CUDA, 0 = never on the CPU); ``Result.particles`` is given back in the original order.
         writers: frame writers (objects with ``dt``, ``open(scene, solver)``, ``write(frame)`` and
@@ -181,8 +184,9 @@ def run(
 
     setup_start = time.perf_counter()
     with wp.ScopedDevice(wp_device):
-        model = Model(scene, wp_device)
-        solver = Solver(model, cfl=cfl, dt_max=dt_max, dt_fixed=float(dt or 0.0))
+        tuning = dict(tuning or {})
+        model = Model(scene, wp_device, cell_factor=tuning.pop("cell_factor", 1.0))
+        solver = Solver(model, cfl=cfl, dt_max=dt_max, dt_fixed=float(dt or 0.0), **tuning)
         state_a = solver.make_state()
         state_b = solver.make_state()
         solver.initialize(state_a)

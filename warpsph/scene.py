@@ -436,7 +436,8 @@ class SceneBuilder:
         from scipy.spatial import cKDTree
 
         tree = cKDTree(wx)
-        dist, idx = tree.query(fx, k=1)
+        # only near pairs matter; the bound keeps the search local for particles deep in the fluid
+        dist, idx = tree.query(fx, k=1, distance_upper_bound=0.5 * self.dx)
         bad = np.flatnonzero(dist < 0.5 * self.dx)
         if len(bad):
             i = bad[0]

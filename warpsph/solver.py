@@ -45,7 +45,7 @@ def _floats(a: np.ndarray, device) -> wp.array:
 class Model:
     """Static data of a scene on a device: particle masses and kinds, constants, the hash grid."""
 
-    def __init__(self, scene: Scene, device):
+    def __init__(self, scene: Scene, device, *, cell_factor: float = 1.0):
         self.scene = scene
         self.device = wp.get_device(device)
         self.dim = scene.dim
@@ -75,7 +75,9 @@ class Model:
         self.params = prm
         """Constants of the fluid passes (:class:`warpsph.kernels.params.FluidParams`)."""
         lo, hi = scene.domain
-        cell = 2.0 * scene.h
+        if not (0.2 <= cell_factor <= 2.0):
+            raise ValueError(f"cell_factor={cell_factor} must lie in 0.2..2 (hash-grid cell / kernel support)")
+        cell = 2.0 * scene.h * cell_factor
         dims = [max(1, int(math.ceil((hi[a] - lo[a]) / cell)) + 2) if a < scene.dim else 1 for a in range(3)]
         # cap the number of buckets; beyond it cells share buckets, which costs time, never correctness
         while dims[0] * dims[1] * dims[2] > 64_000_000:
@@ -122,9 +124,18 @@ class Solver:
         dt_max: largest time step allowed (s).
         dt_fixed: a fixed time step (s) instead of the adaptive one (0: adaptive); the stable limit is
             still computed every step and its minimum kept in clock[4] for the health checks.
+        tiled: neighbour passes with one tile of ``lanes`` threads per particle, its lanes splitting
+            the neighbour cells (default: on CUDA for scenes under ``TILED_BELOW`` particles, where a
+            thread per particle leaves the GPU idle). Same terms; results agree to rounding.
+        lanes: threads per tile of the tiled passes.
     """
 
-    def __init__(self, model: Model, *, cfl: float = 0.25, dt_max: float = 1.0e-3, dt_fixed: float = 0.0):
+    TILED_BELOW = 200_000
+    """Particle count under which CUDA runs use the tiled neighbour passes (set by measurement,
+    docs/performance.md)."""
+
+    def __init__(self, model: Model, *, cfl: float = 0.25, dt_max: float = 1.0e-3, dt_fixed: float = 0.0,
+                 tiled: bool | None = None, lanes: int = 32):
         if not (0.0 < cfl <= 1.0):
             raise ValueError(f"cfl={cfl} must lie in (0, 1]; 0.25 is usual")
         self.model = model
@@ -149,6 +160,9 @@ class Solver:
         self.wall_force = wp.zeros(max(nw, 1), dtype=wp.vec3, device=d)
         """Force of the fluid on each wall particle (N; N/m in 2D), shape (n_wall,)."""
         self.maxima = wp.zeros(2, dtype=float, device=d)
+        self.tiled = (d.is_cuda and model.n < self.TILED_BELOW) if tiled is None else bool(tiled)
+        self.lanes = int(lanes)
+        self._dims = wp.vec3i(*model.grid_dims)
         self.grid = wp.HashGrid(*model.grid_dims, device=d)
         self.grid.reserve(n)
         self.passes = ["hash_grid", "continuity_and_momentum", "kick_drift_kick", "stable_time_step"]
@@ -165,7 +179,9 @@ class Solver:
         self.wall_forces_every_step = any(getattr(c, "needs_wall_forces", False) for c in self.components)
         if self.wall_forces_every_step:
             self.passes.insert(3, "wall_forces")
-        self._wall_forces_current = False
+        if self.tiled:
+            self.passes = [p + " (tiled)" if p in ("continuity_and_momentum", "wall_pressure", "wall_forces") else p
+                           for p in self.passes]
 
     def make_state(self) -> State:
         """A new State of the model at t = 0, with the arrays the components add to it."""
@@ -218,14 +234,32 @@ class Solver:
         if dim > 0:
             wp.launch(kernel, dim=dim, inputs=inputs, device=self.model.device)
 
+    def _launch_tiled(self, kernel, dim, inputs):
+        if dim > 0:
+            wp.launch_tiled(kernel, dim=[dim], inputs=inputs, block_dim=self.lanes, device=self.model.device)
+
+    def _kick(self, state: State):
+        m = self.model
+        if m.device.is_cuda:
+            tiles = (m.n_fluid + integrate.KICK_TILE - 1) // integrate.KICK_TILE
+            wp.launch_tiled(integrate.kick_tiled, dim=[tiles], block_dim=256, device=m.device,
+                            inputs=[state.a, state.drho, self.clock, m.params, m.n_fluid, state.v, state.rho,
+                                    self.maxima])
+        else:
+            self._launch(integrate.kick, m.n_fluid,
+                         [state.a, state.drho, self.clock, m.params, state.v, state.rho, self.maxima])
+
     def _boundary(self, state_in: State, state_out: State):
         m = self.model
         if m.n_wall == 0:
             return
         if m.scene.boundary == "adami":
-            self._launch(wall_kernels.wall_pressure, m.n_wall,
-                         [self.grid.id, state_out.x, self.v_eval, self.rho_eval, self.p, m.kind, state_out.a,
-                          m.n_fluid, m.params, self.wall_viscous_v])
+            args = [state_out.x, self.v_eval, self.rho_eval, self.p, m.kind, state_out.a, m.n_fluid, m.params,
+                    self.wall_viscous_v]
+            if self.tiled:
+                self._launch_tiled(wall_kernels.wall_pressure_tiled, m.n_wall, [self.grid.id, m.cell, self._dims] + args)
+            else:
+                self._launch(wall_kernels.wall_pressure, m.n_wall, [self.grid.id] + args)
         else:
             self._launch(wall_kernels.dynamic_wall_density_rate, m.n_wall,
                          [self.grid.id, state_out.x, self.v_eval, m.mass, m.kind, m.n_fluid, m.params,
@@ -236,16 +270,23 @@ class Solver:
 
     def _forces(self, state_out: State):
         m = self.model
-        self._launch(fluid_kernels.continuity_and_momentum, m.n_fluid,
-                     [self.grid.id, state_out.x, self.v_eval, self.rho_eval, self.p, m.mass, m.kind,
-                      self.wall_viscous_v, m.n_fluid, m.params, state_out.a, state_out.drho])
+        args = [state_out.x, self.v_eval, self.rho_eval, self.p, m.mass, m.kind, self.wall_viscous_v, m.n_fluid,
+                m.params, state_out.a, state_out.drho]
+        if self.tiled:
+            self._launch_tiled(fluid_kernels.continuity_and_momentum_tiled, m.n_fluid,
+                               [self.grid.id, m.cell, self._dims] + args)
+        else:
+            self._launch(fluid_kernels.continuity_and_momentum, m.n_fluid, [self.grid.id] + args)
 
     def compute_wall_forces(self, state: State):
         """Fluid load on every wall particle, from the inputs of the last force evaluation."""
         m = self.model
-        self._launch(wall_kernels.wall_forces, m.n_wall,
-                     [self.grid.id, state.x, self.v_eval, self.rho_eval, self.p, m.mass, m.kind,
-                      self.wall_viscous_v, m.n_fluid, m.params, self.wall_force])
+        args = [state.x, self.v_eval, self.rho_eval, self.p, m.mass, m.kind, self.wall_viscous_v, m.n_fluid,
+                m.params, self.wall_force]
+        if self.tiled:
+            self._launch_tiled(wall_kernels.wall_forces_tiled, m.n_wall, [self.grid.id, m.cell, self._dims] + args)
+        else:
+            self._launch(wall_kernels.wall_forces, m.n_wall, [self.grid.id] + args)
 
     def _evaluate(self, state_in: State, state_out: State):
         m = self.model
@@ -268,8 +309,7 @@ class Solver:
         for c in self.components:
             c.initialize(state)
         self._evaluate(state, state)
-        self._launch(integrate.kick, m.n_fluid,
-                     [state.a, state.drho, self.clock, m.params, state.v, state.rho, self.maxima])
+        self._kick(state)
         self._finish_step()
 
     def _finish_step(self):
@@ -287,9 +327,7 @@ class Solver:
         for c in self.components:
             c.begin_step(state_in, state_out)
         self._evaluate(state_in, state_out)
-        self._launch(integrate.kick, m.n_fluid,
-                     [state_out.a, state_out.drho, self.clock, m.params, state_out.v, state_out.rho,
-                      self.maxima])
+        self._kick(state_out)
         for c in self.components:
             c.end_step(state_out)
         self._finish_step()

@@ -103,6 +103,46 @@ def kick(
     wp.atomic_max(maxima, 1, wp.length(a[i]))
 
 
+KICK_TILE = wp.constant(256)
+
+
+@wp.kernel
+def kick_tiled(
+    a: wp.array(dtype=wp.vec3),
+    drho: wp.array(dtype=float),
+    clock: wp.array(dtype=wp.float64),
+    prm: FluidParams,
+    n_fluid: int,
+    v: wp.array(dtype=wp.vec3),
+    rho: wp.array(dtype=float),
+    maxima: wp.array(dtype=float),
+):
+    """:func:`kick` over tiles of 256 particles, reducing the maxima per tile first.
+
+    Millions of atomics on the same two addresses serialise on a GPU; one per tile do not.
+    """
+    tile, lane = wp.tid()
+    dt = float(clock[DT])
+    speed = float(0.0)
+    acc = float(0.0)
+    k = lane
+    while k < KICK_TILE:
+        i = tile * KICK_TILE + k
+        if i < n_fluid:
+            vn = v[i] + (0.5 * dt) * a[i]
+            rn = rho[i] + (0.5 * dt) * drho[i]
+            v[i] = vn
+            rho[i] = rn
+            speed = wp.max(speed, sound_speed(rn, prm) + wp.length(vn))
+            acc = wp.max(acc, wp.length(a[i]))
+        k += wp.block_dim()
+    s = wp.tile_max(wp.tile(speed))
+    m = wp.tile_max(wp.tile(acc))
+    if lane == 0:
+        wp.atomic_max(maxima, 0, s[0])
+        wp.atomic_max(maxima, 1, m[0])
+
+
 @wp.kernel
 def stable_time_step(
     maxima: wp.array(dtype=float),
