@@ -79,4 +79,4 @@ def test_capsize_is_detected_and_the_run_carries_on():
     assert res.times[-1] == pytest.approx(1.0)
     from_series = capsize_time(res.times, res.series["roll"])
     assert from_series is not None and abs(res.capsized_at - from_series) <= 0.011
-    assert res.stats["capsized_at"]["box"] == res.capsized_at
+    assert res.stats["body_capsized_at"]["box"] == res.capsized_at

@@ -244,6 +244,6 @@ class RigidBodies(Component):
 
     def finish_result(self, result):
         times = self.capsize_times()
-        result.stats["capsized_at"] = times
+        result.stats["body_capsized_at"] = times
         if self.primary is not None:
             result.capsized_at = times[self.names[self.primary]]
