@@ -3,9 +3,12 @@
     python benchmarks/stability.py --device cpu --quick --out out/stability_cpu
     python benchmarks/stability.py --device cuda:0 --out out/stability_gpu
 
-Cases (``--only`` picks groups by name: stiffness, scheme, sloshing, bodies, fixed_dt; ``--match``
-cases by a part of their name):
+Cases (``--only`` picks groups by name: defaults, stiffness, scheme, sloshing, bodies, fixed_dt;
+``--match`` cases by a part of their name):
 
+- defaults: the standard dam-break validation runs (Martin-Moyce at resolutions 20 and 40 to
+  T = 3.5, Lobovsky at resolution 20 to T = 7) with health="count": the largest compression they
+  reach, which the default bound max_density_error = 5 % must allow;
 - stiffness: the Martin-Moyce dam break with c0 = 10, 20, 50, 100 times the expected largest speed
   2 sqrt(2 g a), linear and Tait EOS, up to T = t sqrt(2 g / a) = 2.5; the surge front at T = 2 must
   agree across them and the cost grow with c0; and the linear ones again without artificial
@@ -165,6 +168,10 @@ def keel_above_floor(scene, res):
     return "keel above floor (m), end", float(res.series["box.y"][-1] - info["kg"])
 
 
+def largest_compression(scene, res):
+    return "largest rho/rho0 - 1", float(np.max(res.series["max_compression"]))
+
+
 def stopped_at(scene, res):
     return "t stopped / t_end", float(res.times[-1])
 
@@ -176,6 +183,16 @@ def cases(prof):
     from warpsph.scenes.sloshing import natural_frequency
 
     out = []
+    # the standard validation runs, counting only: how much compression the default bound must allow
+    for res in (20, 40):
+        out.append(dict(group="defaults", name=f"Martin-Moyce dam break, resolution {res}, to T = 3.5",
+                        t_end=3.5 / math.sqrt(2 * G / 0.146),
+                        scene=lambda res=res: ws.scenes.dam_break(resolution=res),
+                        run=dict(output_dt=0.01 / math.sqrt(2 * G / 0.146), health="count"),
+                        metric=largest_compression))
+    out.append(dict(group="defaults", name="Lobovsky dam break H = 0.3 m, resolution 20, to T = 7",
+                    t_end=7.0 / math.sqrt(G / 0.3), scene=lambda: ws.scenes.dam_break(case="lobovsky", resolution=20),
+                    run=dict(output_dt=0.02 / math.sqrt(G / 0.3), health="count"), metric=largest_compression))
     res_dam = prof["dam_res"]
     a = 0.146
     ts = math.sqrt(2 * G / a)

@@ -44,6 +44,16 @@ FIXES = {
 }
 
 
+def check_options(*, health: str, max_density_error: float, dt_floor: float | None):
+    """ValueError naming the option, for the health options of :func:`warpsph.run`."""
+    if health not in MODES:
+        raise ValueError(f"health={health!r} must be one of {MODES}")
+    if not (isinstance(max_density_error, (int, float)) and np.isfinite(max_density_error) and max_density_error > 0):
+        raise ValueError(f"max_density_error={max_density_error!r} must be a positive fraction (0.05 is 5 %)")
+    if dt_floor is not None and not (isinstance(dt_floor, (int, float)) and np.isfinite(dt_floor) and dt_floor >= 0):
+        raise ValueError(f"dt_floor={dt_floor!r} must be a non-negative time step in seconds (None: 1 % of cfl h / c0)")
+
+
 class Health:
     """Device health checks of a solver's fluid; see the module docstring for what they test.
 
@@ -59,10 +69,7 @@ class Health:
 
     def __init__(self, solver, *, mode: str = "stop", max_density_error: float = 0.05,
                  dt_floor: float | None = None, remove_lost: bool = False, margin: float | None = None):
-        if mode not in MODES:
-            raise ValueError(f"health={mode!r} must be one of {MODES}")
-        if not (np.isfinite(max_density_error) and max_density_error > 0):
-            raise ValueError(f"max_density_error={max_density_error} must be a positive fraction (0.05 is 5 %)")
+        check_options(health=mode, max_density_error=max_density_error, dt_floor=dt_floor)
         self.solver = solver
         m = solver.model
         sc = m.scene
@@ -70,8 +77,6 @@ class Health:
         self.mode = mode
         self.max_density_error = float(max_density_error)
         self.dt_floor = float(0.01 * solver.cfl * sc.h / sc.c0 if dt_floor is None else dt_floor)
-        if not (np.isfinite(self.dt_floor) and self.dt_floor >= 0):
-            raise ValueError(f"dt_floor={dt_floor} must be a non-negative time step (s)")
         self.remove_lost = bool(remove_lost)
         self.margin = float(2.0 * sc.h if margin is None else margin)
         if not self.margin >= 0:
@@ -151,9 +156,10 @@ class Health:
                       inputs=[state.x, self.ref_a, self.ref_b, self.ref_a0, self.ref_b0, self.rotation], device=d)
         lo, hi = wp.vec3(*self.lo.astype(np.float32)), wp.vec3(*self.hi.astype(np.float32))
         wp.launch(health_kernels.check_fluid, dim=m.n_fluid,
-                  inputs=[state.x, state.v, state.rho, s.fluid_ids, self.parked, m.params, lo, hi, m.dim, self.piece_first,
-                          self.piece_count, self.piece_group, self.verts, self.n_pieces, self.ref_a, self.ref_a0,
-                          self.rotation, float(self.depth), self.counts, self.first, self.max_dev], device=d)
+                  inputs=[state.x, state.v, state.rho, s.fluid_ids, self.parked, m.params, lo, hi, m.dim,
+                          self.piece_first, self.piece_count, self.piece_group, self.verts, self.n_pieces,
+                          self.ref_a, self.ref_a0, self.rotation, float(self.depth), self.counts, self.first,
+                          self.max_dev], device=d)
         wp.launch(health_kernels.locate_density_extreme, dim=m.n_fluid,
                   inputs=[state.x, state.rho, s.fluid_ids, self.parked, m.params, self.max_dev, self.first],
                   device=d)
@@ -164,8 +170,8 @@ class Health:
             if counts[1] > 0 or counts[3] > 0:
                 wp.launch(health_kernels.park_outside, dim=m.n_fluid,
                           inputs=[lo, hi, m.dim, wp.vec3(*self.parking.astype(np.float32)), float(self.spacing),
-                                  m.params, state.x, state.v, state.rho, state.a, state.drho, s.fluid_ids, self.parked,
-                                  self.counts], device=d)
+                                  m.params, state.x, state.v, state.rho, state.a, state.drho, s.fluid_ids,
+                                  self.parked, self.counts], device=d)
                 counts = self.counts.numpy()
             lost = int(counts[3])
         else:

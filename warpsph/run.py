@@ -152,10 +152,9 @@ def run(
         raise ValueError(f"output_dt={output_dt!r} must be a positive interval in seconds")
     if not isinstance(scene, Scene):
         raise TypeError("scene must be a warpsph Scene (from SceneBuilder.build() or warpsph.scenes)")
-    from .health import MODES, check_fixed_dt
+    from .health import check_fixed_dt, check_options
 
-    if health not in MODES:
-        raise ValueError(f"health={health!r} must be one of {MODES}")
+    check_options(health=health, max_density_error=max_density_error, dt_floor=dt_floor)
     if dt is not None:
         check_fixed_dt(scene, dt, cfl=cfl, force=force_dt)
     checkpoint_every = None
