@@ -82,7 +82,26 @@ def main(argv=None):
     p.add_argument("--checks-only", action="store_true",
                    help="only the floating-box checks (Archimedes, buoyancy, righting) at --checks-dx, into checks.json")
     p.add_argument("--checks-dx", type=float, default=0.02, help="dx of the floating-box checks (default 0.02)")
+    p.add_argument("--flume-only", action="store_true", help="only the flume run, into flume.json and flume.png")
+    p.add_argument("--flume-length", type=float, default=None, help="flume length in m (default the reference 9)")
+    p.add_argument("--flume-damping-length", type=float, default=None, help="damping zone length in m (default 2.5)")
     a = p.parse_args(argv)
+    flume_params = {k: v for k, v in (("length", a.flume_length), ("damping_length", a.flume_damping_length))
+                    if v is not None}
+    flume_kw = dict(dx=a.dx, device=a.device, t_end=a.flume_t_end,
+                    scene_kwargs={"params": {"tank": flume_params}} if flume_params else None)
+    if a.flume_only:
+        from warpsph.sweeps_ballast import plot_flume, run_flume
+
+        os.makedirs(a.out, exist_ok=True)
+        fl = run_flume(**flume_kw)
+        with open(os.path.join(a.out, "flume.json"), "w") as f:
+            json.dump(fl, f, default=float)
+        plot_flume(fl, os.path.join(a.out, "flume.png"))
+        print(json.dumps({"theory_height": fl["theory"]["height"], "stats": fl["stats"],
+                          "probes": {k: {"height": v["height"], "ratio_to_linear": v["ratio_to_linear"]}
+                                     for k, v in fl["probes"].items()}}, indent=2, default=float))
+        return 0
     if a.checks_only:
         os.makedirs(a.out, exist_ok=True)
         checks = floating_checks(a.checks_dx, a.device)
@@ -121,7 +140,7 @@ def main(argv=None):
     with ProcessPoolExecutor(jobs, mp_context=ctx) as ex:
         futures = {}
         if a.flume_t_end > 0:
-            futures[ex.submit(_flume_job, dict(dx=a.dx, device=a.device, t_end=a.flume_t_end))] = "flume"
+            futures[ex.submit(_flume_job, flume_kw)] = "flume"
         order = sorted(((c, h) for h in Hs for c in cases), key=lambda q: (-q[1], q[0]))
         for c, h in order:
             stem = os.path.join(a.out, "runs", f"case{c}_H{h:g}")
