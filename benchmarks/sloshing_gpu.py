@@ -3,10 +3,10 @@
     python benchmarks/sloshing_gpu.py --device cuda:0 --out OUT
 
 (a) timing: omega = 4 rad/s, dx = 0.002 m (the paper's 4,800 fluid particles), 5 periods, alone;
-(c) convergence: dx in --conv-dx x omega in --conv-omega, 5 periods each, one at a time (their wall
-    times are clean; (a) is reused for its own cell);
-(b) sweep: omega over --omega at --dx, 5 periods each, coarse grid first, --workers processes at a
-    time, until the budget (--budget-s, total for the script) runs out.
+(c) convergence: dx in --conv-dx x omega in --conv-omega, 5 periods each, one at a time; the cells
+    at the sweep's dx come from the sweep ((a) is reused for its own cell);
+(b) sweep: omega over --omega at --dx, 5 periods each, the convergence frequencies first, then the
+    rest coarse grid first, until the budget (--budget-s, total for the script) runs out.
 Writes OUT/timing.json, OUT/convergence.csv, OUT/sweep.csv, OUT/series/*.csv, OUT/*.png and prints
 the tables. Try it on the CPU at a tiny size:
 
@@ -49,7 +49,8 @@ def main(argv=None):
     p.add_argument("--conv-dx", default="0.004,0.003,0.002")
     p.add_argument("--conv-omega", default="2,4,8")
     p.add_argument("--periods", type=float, default=5.0)
-    p.add_argument("--workers", type=int, default=4, help="sweep runs at a time, one process each")
+    p.add_argument("--workers", type=int, default=1,
+                   help="sweep runs at a time, one process each (1: clean per-run wall times)")
     p.add_argument("--budget-s", type=float, default=290.0, help="wall-time budget of the whole script (s)")
     p.add_argument("--skip", default="", help="comma list of stages to leave out: timing,convergence,sweep")
     a = p.parse_args(argv)
@@ -76,51 +77,64 @@ def main(argv=None):
         sweeps.plot_moment_fit(r.times, r.moment, [r.fit1, r.fit2], os.path.join(a.out, "timing_fit.png"),
                                title=f"omega = {a.timing_omega:g} rad/s, dx = {a.dx:g} m, {r.row['device']}")
 
-    # (c) convergence, one run at a time
+    conv_dx = [float(v) for v in a.conv_dx.split(",")]
+    conv_w = [float(v) for v in a.conv_omega.split(",")]
+    # (c) convergence at the spacings other than the sweep's, one run at a time
     if "convergence" not in skip:
-        conv_dx = [float(v) for v in a.conv_dx.split(",")]
-        conv_w = [float(v) for v in a.conv_omega.split(",")]
-        rows = []
         for w in conv_w:
             for dx in conv_dx:
+                if dx == a.dx and "sweep" not in skip:
+                    continue  # the sweep runs these first
+                if (w, dx) in runs:
+                    continue
                 if time.perf_counter() - t0 > a.budget_s:
                     print(f"convergence omega {w:g} dx {dx:g}: skipped, budget spent", flush=True)
                     continue
-                r = runs.get((w, dx)) or one(w, dx, "conv")
-                rows.append(r.row)
-                _print_row("conv  ", r.row)
-        if rows:
-            import csv
+                _print_row("conv  ", one(w, dx, "conv").row)
 
-            with open(os.path.join(a.out, "convergence.csv"), "w", newline="") as f:
-                wr = csv.DictWriter(f, fieldnames=sweeps.COLUMNS + ["total_seconds"], extrasaction="ignore")
-                wr.writeheader()
-                for row in rows:
-                    wr.writerow(row)
-            _plot_convergence(rows, os.path.join(a.out, "convergence.png"))
-
-    # (b) the sweep, coarse grid first, with what is left of the budget
+    # (b) the sweep at --dx with what is left of the budget: the convergence frequencies first,
+    # then the rest coarse grid first, so that a sweep cut short still spans the range
     if "sweep" not in skip:
         left = a.budget_s - (time.perf_counter() - t0)
         if left <= 0:
             print("sweep: skipped, budget spent", flush=True)
         else:
+            grid = sweeps.parse_omegas(a.omega)
+            first = [w for w in grid if any(abs(w - c) < 1e-9 for c in conv_w) and (w, a.dx) not in runs]
+            rest = [w for w in grid[sweeps.coverage_order(grid)] if w not in first]
             executor = None
             if a.workers > 1:
                 executor = ProcessPoolExecutor(max_workers=a.workers, mp_context=multiprocessing.get_context("spawn"))
             ts = time.perf_counter()
             try:
-                sw = sweeps.sloshing(a.omega, a.dx, a.device, periods=a.periods, csv=os.path.join(a.out, "sweep.csv"),
+                sw = sweeps.sloshing(np.array(first + rest), a.dx, a.device, periods=a.periods,
+                                     csv=os.path.join(a.out, "sweep.csv"),
                                      series_dir=os.path.join(series_dir, "sweep"), executor=executor,
-                                     time_budget=left, coverage_first=True,
-                                     echo=lambda row: _print_row("sweep ", row))
+                                     time_budget=left, echo=lambda row: _print_row("sweep ", row))
             finally:
                 if executor:
                     executor.shutdown(wait=True, cancel_futures=True)
             sweep_wall = time.perf_counter() - ts
-            figs = sw.plot(a.out, prefix="sweep", fit_omegas=[1.0, 8.21]) if sw.runs else []
+            for r in sw.runs:
+                runs.setdefault((r.row["omega"], a.dx), r)
+            figs = sw.plot(a.out, prefix="sweep", fit_omegas=[1.0, 8.0]) if sw.runs else []
             print(json.dumps({"sweep_runs": len(sw.runs), "sweep_skipped": sw.skipped, "sweep_wall_seconds": sweep_wall,
                               "workers": a.workers, "natural_omega": sw.natural_omega, "figures": figs}), flush=True)
+
+    # the convergence table, from the runs above
+    rows = [runs[(w, dx)].row for w in conv_w for dx in conv_dx if (w, dx) in runs]
+    if rows:
+        import csv
+
+        with open(os.path.join(a.out, "convergence.csv"), "w", newline="") as f:
+            wr = csv.DictWriter(f, fieldnames=sweeps.COLUMNS + ["total_seconds"], extrasaction="ignore")
+            wr.writeheader()
+            for row in rows:
+                wr.writerow(row)
+        _plot_convergence(rows, os.path.join(a.out, "convergence.png"))
+        print("convergence table (wall times: one run at a time when workers = 1)")
+        for row in rows:
+            _print_row("conv  ", row)
     print(f"total {time.perf_counter() - t0:.1f} s", flush=True)
     return 0
 

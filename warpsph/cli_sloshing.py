@@ -46,6 +46,8 @@ def cmd_slosh(argv):
     p.add_argument("--periods", type=float, default=5.0, help="roll periods to run, when --t-end is not given (default 5)")
     p.add_argument("--skip-periods", type=float, default=1.0, help="periods left out of the fits (default 1)")
     p.add_argument("--plot", default=None, metavar="PNG", help="write the moment with its fitted curves (paper figs. 4-5)")
+    p.add_argument("--health", choices=["stop", "count", "off"], default="count",
+                   help="health checks: stop at the first failure, count failures (default), or off")
     add_common(p, t_end=None, dx=0.002)
     _tank_args(p)
     physics_args(p)
@@ -58,7 +60,7 @@ def cmd_slosh(argv):
     kw = run_kwargs(a)
     if kw.get("output_dt") is None:
         kw["output_dt"] = period / 40.0
-    res = ws.run(scene, t_end=t_end, **kw)
+    res = ws.run(scene, t_end=t_end, health=a.health, **kw)
     extra = {"omega": a.omega, "natural_omega": scene.params["natural_omega"], "t_end": t_end}
     try:
         f1 = ws.analysis.fit_moment(res.times, res.series["moment"], a.omega, skip_periods=a.skip_periods, harmonics=1)
@@ -95,6 +97,8 @@ def cmd_slosh_sweep(argv):
     p.add_argument("--series", action="store_true", help="keep every run's time series as OUT/series/omega_W.csv")
     p.add_argument("--fit-plots", default="", help="comma list of omegas whose time series and fits to plot (figs. 4-5)")
     p.add_argument("--workers", type=int, default=1, help="runs at a time, in separate processes (default 1)")
+    p.add_argument("--health", choices=["stop", "count", "off"], default="count",
+                   help="health checks of each run: stop it at the first failure, count failures (default), or off")
     p.add_argument("--quiet", action="store_true", help="no per-run lines on stderr")
     _tank_args(p)
     physics_args(p)
@@ -126,7 +130,8 @@ def cmd_slosh_sweep(argv):
     try:
         sw = sweeps.sloshing(omegas, a.dx, a.device, periods=a.periods, skip_periods=a.skip_periods,
                              samples_per_period=a.samples_per_period, csv=csv, series_dir=series_dir,
-                             scene_kwargs=_scene_kwargs(a), executor=executor, echo=echo, cfl=a.cfl)
+                             scene_kwargs=_scene_kwargs(a), executor=executor, echo=echo, cfl=a.cfl,
+                             health=a.health)
     finally:
         if executor:
             executor.shutdown()

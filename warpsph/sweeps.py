@@ -18,10 +18,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from . import executors as _executors
+
 COLUMNS = ["omega", "omega_over_natural", "dx", "periods", "fluid_particles", "particles", "steps",
            "wall_seconds", "device", "c0", "amplitude_1", "phase_lag_1", "relative_residual_1",
            "amplitude_2", "phase_lag_2", "second_amplitude", "second_omega", "second_phase",
-           "relative_residual_2", "max_density_error", "error"]
+           "relative_residual_2", "max_density_error", "health_failures", "error"]
 """Columns of the sloshing sweep table (SI units, angles in rad, amplitudes in N m for the tank's
 width; ``*_1`` from eq. 17, ``*_2`` and ``second_*`` from eq. 18)."""
 
@@ -78,6 +80,8 @@ class SloshingSweep:
     """Paths of the figures written by :meth:`plot`."""
     skipped: list[float] = field(default_factory=list)
     """Frequencies (rad/s) not run because the time budget ran out."""
+    failures: list = field(default_factory=list)
+    """:class:`warpsph.executors.Failure` of each run that failed on a worker after its retries."""
 
     def table(self) -> dict[str, np.ndarray]:
         """Columns of the table as arrays (``device`` and ``error`` as object arrays)."""
@@ -99,10 +103,12 @@ class SloshingSweep:
         (figs. 4 and 5). Returns the paths."""
         os.makedirs(out_dir, exist_ok=True)
         paths = plot_sloshing_sweep(self.table(), os.path.join(out_dir, prefix), natural_omega=self.natural_omega)
+        done = set()
         for w in fit_omegas:
             r = self.run_at(w)
-            if r.fit1 is None:
+            if r.fit1 is None or r.row["omega"] in done:
                 continue
+            done.add(r.row["omega"])
             p = os.path.join(out_dir, f"{prefix}_fit_omega{r.row['omega']:g}.png")
             plot_moment_fit(r.times, r.moment, [r.fit1, r.fit2], p,
                             title=f"omega = {r.row['omega']:g} rad/s, dx = {r.row['dx']:g} m")
@@ -115,7 +121,9 @@ def run_sloshing(omega: float, dx: float, device: str = "cpu", *, periods: float
                  samples_per_period: int = 40, scene_kwargs: dict | None = None, series_csv: str | None = None,
                  **run_kwargs) -> SloshingRun:
     """One sloshing run of ``periods`` roll periods at ``omega`` (rad/s), fitted with eqs. 17 and
-    18. A run that goes unstable gives a row with its ``error`` and NaN fits (the sweep goes on)."""
+    18. A run that goes unstable gives a row with its ``error`` and NaN fits (the sweep goes on).
+    The run's health checks count failures (``health="count"``, column ``health_failures``) unless
+    ``health`` is given."""
     import warpsph as ws
     from .analysis.sloshing import fit_moment
     from .errors import SimulationError
@@ -125,6 +133,9 @@ def run_sloshing(omega: float, dx: float, device: str = "cpu", *, periods: float
     t_end = periods * period
     if run_kwargs.get("output_dt") is None:
         run_kwargs["output_dt"] = period / samples_per_period
+    # jets that reach the lid near resonance compress single particles beyond the run's default
+    # 5 % bound; count those events in the table instead of stopping the whole run
+    run_kwargs.setdefault("health", "count")
     start = time.perf_counter()
     error = ""
     try:
@@ -136,7 +147,8 @@ def run_sloshing(omega: float, dx: float, device: str = "cpu", *, periods: float
     row = {"omega": float(omega), "omega_over_natural": omega / scene.params["natural_omega"], "dx": float(dx),
            "periods": float(periods), "fluid_particles": scene.n_fluid, "particles": scene.n_particles,
            "steps": res.stats["steps"], "wall_seconds": res.stats["wall_seconds"], "device": res.stats["device"],
-           "c0": scene.c0, "max_density_error": float(np.nanmax(res.series["max_density_error"])), "error": error}
+           "c0": scene.c0, "max_density_error": float(np.nanmax(res.series["max_density_error"])),
+           "health_failures": int(sum((res.stats.get("health") or {}).get("failures", {}).values())), "error": error}
     fit1 = fit2 = None
     if not error:
         fit1 = fit_moment(res.times, res.series["moment"], omega, skip_periods=skip_periods, harmonics=1)
@@ -163,7 +175,9 @@ def sloshing(omegas, dx: float = 0.002, device: str = "cpu", *, periods: float =
     (and flushed) as each run ends, so that a stopped sweep keeps its finished runs.
     ``series_dir``: each run's time series as ``omega_<value>.csv`` there. ``executor``: a
     ``concurrent.futures.Executor`` to run the frequencies concurrently (rows then arrive in
-    completion order). ``echo``: a callable given each finished row (e.g. print).
+    completion order), or anything :func:`warpsph.executors.make_executor` takes: a number of
+    local workers, ``"local"`` (one per GPU), a Dask scheduler address, an executor; each run then
+    goes whole to one device, a failed run is retried then listed in ``failures``. ``echo``: a callable given each finished row (e.g. print).
     ``time_budget`` (s): start no run after this much wall time (runs under way finish; with an
     executor, runs not yet started are cancelled); ``coverage_first``: run the frequencies coarse
     grid first (every 2^k-th, then the points between), so that a sweep cut short by the budget
@@ -202,6 +216,7 @@ def sloshing(omegas, dx: float = 0.002, device: str = "cpu", *, periods: float =
 
     runs: list[SloshingRun] = []
     skipped: list[float] = []
+    failures: list = []
     out = open(csv, "w", newline="") if csv else None
     writer = None
     try:
@@ -224,6 +239,12 @@ def sloshing(omegas, dx: float = 0.002, device: str = "cpu", *, periods: float =
                     skipped.append(float(omegas[k]))
                     continue
                 done(run_sloshing(**job_args(omegas[k])))
+        elif _executors.is_warpsph_executor(executor):
+            report = _executors.run_sweep(executor, _run_job, [job_args(omegas[k]) for k in order], device=device,
+                                          on_result=lambda task, run: done(run), stop=out_of_time,
+                                          what="sloshing run")
+            skipped.extend(t["omega"] for t in report.not_run)
+            failures.extend(report.failures)
         else:
             from concurrent.futures import as_completed
 
@@ -240,7 +261,7 @@ def sloshing(omegas, dx: float = 0.002, device: str = "cpu", *, periods: float =
         if out:
             out.close()
     runs.sort(key=lambda r: r.row["omega"])
-    return SloshingSweep(runs=runs, natural_omega=natural, csv=csv, skipped=sorted(skipped))
+    return SloshingSweep(runs=runs, natural_omega=natural, csv=csv, skipped=sorted(skipped), failures=failures)
 
 
 def coverage_order(values) -> np.ndarray:
@@ -301,7 +322,8 @@ def plot_moment_fit(times, moment, fits, path, *, title: str = ""):
     t = np.asarray(times)
     fig, ax = plt.subplots(figsize=(7, 3.2), dpi=110)
     ax.plot(t, moment, "k-", lw=1.0, label="SPH (unfiltered)")
-    tt = np.linspace(t[0], t[-1], 2000)
+    f0 = next((f for f in fits if f is not None), None)
+    tt = np.linspace(f0.t_start if f0 is not None else t[0], t[-1], 2000)
     styles = {1: ("C0--", "eq. 17: M1"), 2: ("C3-", "eq. 18: M2")}
     for f in fits:
         if f is None:
@@ -313,7 +335,6 @@ def plot_moment_fit(times, moment, fits, path, *, title: str = ""):
             lab += (f" (A2 = {f.amplitude:.3g}, B = {f.second_amplitude:.3g} N m, "
                     f"varpi = {f.second_omega:.2f} rad/s)")
         ax.plot(tt, f.evaluate(tt), st, lw=1.2, label=lab)
-    f0 = next((f for f in fits if f is not None), None)
     if f0 is not None:
         ax.axvspan(t[0], f0.t_start, color="0.9", lw=0, label="left out of the fit")
     ax.set_xlabel("t (s)")
