@@ -88,3 +88,13 @@ def test_resume_with_cell_reordering(tmp_path):
     ck = tmp_path / "ck"
     ws.run(scene, t_end=T_END / 2, output_dt=OUT, reorder_every=8, checkpoint=str(ck), checkpoint_dt=3 * OUT)
     assert_same_run(full, ws.resume(str(ck), t_end=T_END))
+
+
+def test_rolling_tank_resumed_is_identical(tmp_path):
+    scene = ws.scenes.sloshing_tank(2.6, dx=0.01, fill=0.03)
+    full = ws.run(scene, t_end=0.08, output_dt=0.02)
+    ck = tmp_path / "ck"
+    ws.run(scene, t_end=0.04, output_dt=0.02, checkpoint=str(ck), checkpoint_dt=0.04)
+    res = ws.resume(str(ck), t_end=0.08)
+    assert_same_run(full, res)
+    assert res.series["roll"][-1] != 0.0

@@ -53,17 +53,18 @@ def test_healthy_tank_passes_every_check():
 
 
 class PlantNaN:
-    """A frame writer that poisons fluid particle 7 at its first frame after t = 0."""
+    """A frame writer that poisons fluid particle 7 at its first frame at or after ``at`` (> 0)."""
 
-    def __init__(self, dt):
+    def __init__(self, dt, at=1e-9):
         self.dt = dt
+        self.at = at
         self.closed = False
 
     def open(self, scene, solver):
         pass
 
     def write(self, frame):
-        if frame.t > 0 and not hasattr(self, "planted"):
+        if frame.t >= self.at and not hasattr(self, "planted"):
             self.planted = frame.t
             set_particle(frame.state, 7, v=(math.nan, 0.0))
 
@@ -235,3 +236,19 @@ def test_bad_health_options():
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         ws.run(scene, t_end=0.005, output_dt=0.005, health="off")
+
+
+def test_usd_written_before_a_failure_stays_valid(tmp_path):
+    pytest.importorskip("pxr")
+    from warpsph.io.usd import read_usd
+
+    # poisoned after the output at 0.03 s, caught at 0.04 s before the USD frame of 0.04 s
+    plant = PlantNaN(0.01, at=0.025)
+    usd = tmp_path / "run.usda"
+    with pytest.raises(ws.SimulationError) as info:
+        ws.run(tank(), t_end=0.1, output_dt=0.01, usd=str(usd), usd_dt=0.02, writers=[plant])
+    assert info.value.time == pytest.approx(0.04)
+    stage = read_usd(usd)
+    np.testing.assert_allclose(stage.times, [0.0, 0.02])
+    assert np.all(np.isfinite(stage.points))
+    np.testing.assert_allclose(stage.series_times, [0.0, 0.02])
