@@ -17,6 +17,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .executors import is_warpsph_executor, run_sweep
+
 COLUMNS = ["case", "H", "max_roll_deg", "capsized_at", "final_roll_deg", "max_heave", "max_sway", "fluid_particles",
            "wall_particles", "steps", "wall_seconds", "steps_per_second", "device", "dx", "t_end"]
 
@@ -109,6 +111,8 @@ class BallastSweep:
     runs: list[BallastRun]
     skipped: list[tuple[int, float]] = field(default_factory=list)
     """(case, H) pairs not run (time budget)."""
+    failures: list = field(default_factory=list)
+    """:class:`warpsph.executors.Failure` of each run that failed on a worker after its retries."""
 
     def table(self) -> list[dict]:
         """One row per run, by H then case."""
@@ -143,7 +147,9 @@ def ballast(cases=(1, 2, 3), Hs=(0.25, 0.375, 0.5, 0.625), dx: float | None = No
     ``csv``: the table, a row written as each run ends. ``series_dir``: each run's series as
     ``case<C>_H<H>.csv`` and its stats as ``case<C>_H<H>.json``. ``snapshots``: {(case, H): dt} runs
     whose particles are kept every dt seconds (fig. 11). ``executor``: runs concurrently (e.g. a
-    process pool; on one GPU several small runs share the device). ``time_budget`` (s): start no run
+    process pool; on one GPU several small runs share the device), or anything
+    :func:`warpsph.executors.make_executor` takes (workers, ``"local"``, a Dask address): one run
+    per device, failed runs retried then listed in ``failures``. ``time_budget`` (s): start no run
     after this much wall time.
     """
     cases = [int(c) for c in np.atleast_1d(cases)]
@@ -167,7 +173,7 @@ def ballast(cases=(1, 2, 3), Hs=(0.25, 0.375, 0.5, 0.625), dx: float | None = No
     # the runs whose outcome the paper states most sharply first, so a cut-short sweep keeps them
     pairs = sorted(((c, h) for h in Hs for c in cases), key=lambda p: (-p[1], p[0]))
     start = time.perf_counter()
-    runs, skipped = [], []
+    runs, skipped, failures = [], [], []
     out = open(csv, "w", newline="") if csv else None
     writer = None
     try:
@@ -193,6 +199,11 @@ def ballast(cases=(1, 2, 3), Hs=(0.25, 0.375, 0.5, 0.625), dx: float | None = No
                     skipped.append((c, h))
                     continue
                 done(run_ballast(**job(c, h)))
+        elif is_warpsph_executor(executor):
+            report = run_sweep(executor, _run_job, [job(c, h) for c, h in pairs], device=device,
+                               on_result=lambda task, r: done(r), stop=out_of_time, what="ballast run")
+            skipped.extend((t["case"], t["H"]) for t in report.not_run)
+            failures.extend(report.failures)
         else:
             from concurrent.futures import as_completed
 
@@ -208,7 +219,7 @@ def ballast(cases=(1, 2, 3), Hs=(0.25, 0.375, 0.5, 0.625), dx: float | None = No
     finally:
         if out:
             out.close()
-    return BallastSweep(runs=runs, skipped=sorted(skipped))
+    return BallastSweep(runs=runs, skipped=sorted(skipped), failures=failures)
 
 
 def write_table(path, rows: list[dict]):
