@@ -178,3 +178,26 @@ def test_five_period_coarse_run():
     assert 0.1 * rigid < f1.amplitude < 2 * rigid
     assert f2.relative_residual <= f1.relative_residual
     assert f2.samples == f1.samples == 161
+
+
+def test_sweep_writes_a_row_per_run_and_the_fits_of_its_series(tmp_path, capsys):
+    from warpsph import sweeps
+    from warpsph.cli import main
+
+    assert list(sweeps.parse_omegas("1:10:0.25")[[0, 1, -1]]) == [1.0, 1.25, 10.0]
+    assert list(sweeps.parse_omegas("2,4,8")) == [2.0, 4.0, 8.0]
+    with pytest.raises(ValueError, match="omega"):
+        sweeps.parse_omegas("1:10")
+    csv = tmp_path / "sweep.csv"
+    sw = ws.sweeps.sloshing("9,10", 0.01, "cpu", periods=2, csv=str(csv))
+    table = sweeps.read_sloshing_table(csv)
+    assert sorted(table["omega"]) == [9.0, 10.0]
+    for run in sw.runs:
+        fit = ws.analysis.fit_moment(run.times, run.moment, run.row["omega"], harmonics=2)
+        k = list(table["omega"]).index(run.row["omega"])
+        assert table["amplitude_2"][k] == fit.amplitude
+        assert table["second_omega"][k] == fit.second_omega
+        assert run.roll == pytest.approx(math.radians(6) * np.sin(run.row["omega"] * run.times), abs=1e-7)
+    assert main(["--help"]) == 0
+    out = capsys.readouterr().out
+    assert "slosh " in out and "slosh-sweep" in out
