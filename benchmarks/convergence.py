@@ -59,9 +59,12 @@ def run_lobovsky(resolution: int, device: str):
     res = ws.run(scene, t_end=3.5 / ts, device=device, output_dt=0.005 / ts)
     p_nd = res.series["p2"] / (scene.rho0 * 9.81 * scene.params["H"])
     pk = ws.analysis.lobovsky_first_peak(res.times * ts, p_nd)
-    return scene, res, {"p2_peak": pk.p_sim, "p2_peak_t": pk.t_sim, "p2_median": pk.p_median,
-                        "p2_band_low": pk.p_low, "p2_band_high": pk.p_high, "p2_in_band": pk.inside_band,
-                        "p2_peak_error": pk.rel_error}
+    # averaged over the acoustic ringing period of the weakly compressible impact (docstring of
+    # lobovsky_first_peak), the signal compares with the sensor's
+    sm = ws.analysis.lobovsky_first_peak(res.times * ts, p_nd, smooth=0.05)
+    return scene, res, {"p2_peak_raw": pk.p_sim, "p2_peak": sm.p_sim, "p2_peak_t": sm.t_sim,
+                        "p2_median": pk.p_median, "p2_band_low": pk.p_low, "p2_band_high": pk.p_high,
+                        "p2_in_band": sm.inside_band, "p2_peak_error": sm.rel_error}
 
 
 def row(case, resolution, scene, res, errors):
@@ -122,6 +125,7 @@ def main(argv=None):
                    help="particles across the water depth (hydrostatic) or the column width a / height H (dambreak)")
     p.add_argument("--t-end", type=float, default=1.0, help="hydrostatic run length (s)")
     p.add_argument("--no-lobovsky", action="store_true", help="dambreak: skip the Lobovsky pressure runs")
+    p.add_argument("--no-martin-moyce", action="store_true", help="dambreak: skip the Martin & Moyce front runs")
     p.add_argument("--out", default="out/convergence")
     a = p.parse_args(argv)
     default = "10,20,40" if a.case == "hydrostatic" else "20,40,80"
@@ -131,7 +135,8 @@ def main(argv=None):
         if a.case == "hydrostatic":
             rows.append(row("hydrostatic", n, *run_hydrostatic(n, a.device, a.t_end)))
         else:
-            rows.append(row("martin_moyce", n, *run_martin_moyce(n, a.device)))
+            if not a.no_martin_moyce:
+                rows.append(row("martin_moyce", n, *run_martin_moyce(n, a.device)))
             if not a.no_lobovsky:
                 rows.append(row("lobovsky", n, *run_lobovsky(n, a.device)))
         print(json.dumps(rows[-1], default=fmt), flush=True)

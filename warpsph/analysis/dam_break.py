@@ -81,15 +81,25 @@ class PeakComparison:
     """(p_sim - p_median) / p_median."""
 
 
-def lobovsky_first_peak(t_nd, p_nd, *, window: tuple[float, float] = (2.0, 3.5)) -> PeakComparison:
+def lobovsky_first_peak(t_nd, p_nd, *, window: tuple[float, float] = (2.0, 3.5),
+                        smooth: float = 0.0) -> PeakComparison:
     """Largest pressure in the first-impact window against the percentile band of Lobovsky et al.
 
     ``t_nd`` = t sqrt(g/H), ``p_nd`` = p / (rho g H). The experiments' peak band is the largest
     2.5 %, median and 97.5 % percentile curves within the same window.
+
+    ``smooth`` (in t sqrt(g/H)): average the simulated signal over a centred window of that width
+    first. A weakly compressible impact rings at the artificial sound speed: a water-hammer spike of
+    about rho c0 u, then oscillations whose period scales with 1/c0 (about 0.05 at c0 = 10 v_max);
+    averaged over that period the signal is the hydrodynamic pressure the sensors recorded.
     """
     ref = references.lobovsky_sensor2()
     t_nd = np.asarray(t_nd, float)
     p_nd = np.asarray(p_nd, float)
+    if smooth > 0:
+        step = np.median(np.diff(t_nd))
+        k = max(1, int(round(smooth / step)))
+        p_nd = np.convolve(p_nd, np.ones(k) / k, mode="same")
     ws = (t_nd >= window[0]) & (t_nd <= window[1])
     if not ws.any():
         raise ValueError(f"the simulation has no samples in the impact window t sqrt(g/H) in {window}")
