@@ -67,7 +67,7 @@ class Health:
         margin: how far (m) beyond the domain box a particle counts as lost (default 2h).
     """
 
-    def __init__(self, solver, *, mode: str = "stop", max_density_error: float = 0.05,
+    def __init__(self, solver, *, mode: str = "stop", max_density_error: float = 0.10,
                  dt_floor: float | None = None, remove_lost: bool = False, margin: float | None = None):
         check_options(health=mode, max_density_error=max_density_error, dt_floor=dt_floor)
         self.solver = solver

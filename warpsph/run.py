@@ -96,7 +96,7 @@ def run(
     dt: float | None = None,
     force_dt: bool = False,
     health: str = "stop",
-    max_density_error: float = 0.05,
+    max_density_error: float = 0.10,
     dt_floor: float | None = None,
     remove_lost: bool = False,
     checkpoint: str | None = None,
@@ -135,7 +135,9 @@ def run(
         health: "stop" (default: raise :class:`warpsph.SimulationError` at the first failed check),
             "count" (go on, counting failures in ``result.stats["health"]``) or "off"; the checks
             run on the device at every output time (see :mod:`warpsph.health`).
-        max_density_error: largest compression rho / rho0 - 1 of any fluid particle.
+        max_density_error: largest compression rho / rho0 - 1 of any fluid particle (default 10 %:
+            a dam-break front hitting a wall compresses single corner particles by 5 to 7 % at
+            c0 = 10 v_max without any instability, benchmarks/convergence.py, Lobovsky case).
         dt_floor: smallest stable time step (s) allowed (default 1 % of cfl h / c0).
         remove_lost: remove the fluid particles that leave the domain (counted in the series and
             ``result.stats["particles_lost"]``) instead of stopping.
