@@ -193,6 +193,12 @@ def cases(prof):
     out.append(dict(group="defaults", name="Lobovsky dam break H = 0.3 m, resolution 20, to T = 7",
                     t_end=7.0 / math.sqrt(G / 0.3), scene=lambda: ws.scenes.dam_break(case="lobovsky", resolution=20),
                     run=dict(output_dt=0.02 / math.sqrt(G / 0.3), health="count"), metric=largest_compression))
+    # as benchmarks/convergence.py runs it: the impact sampled every 0.005 T
+    for res in (25, 50):
+        out.append(dict(group="defaults", name=f"Lobovsky dam break, resolution {res}, to T = 3.5, output 0.005 T",
+                        t_end=3.5 / math.sqrt(G / 0.3),
+                        scene=lambda res=res: ws.scenes.dam_break(case="lobovsky", resolution=res),
+                        run=dict(output_dt=0.005 / math.sqrt(G / 0.3), health="count"), metric=largest_compression))
     res_dam = prof["dam_res"]
     a = 0.146
     ts = math.sqrt(2 * G / a)

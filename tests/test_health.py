@@ -104,6 +104,12 @@ def test_particle_pushed_into_the_floor_is_a_crossed_wall():
     # a particle just past the wet face (less than dx/2 inside) is not counted as a leak
     set_particle(state, 3, x=(0.2, -0.4 * DX))
     assert health.check(state, {"t": 0.5, "steps": 12.0}) is None
+    # several failures at once: the wall crossing first, the others listed after it
+    solver, state, health = checked_solver(scene, max_density_error=1e-4)
+    set_particle(state, 3, x=(0.2, -DX))
+    err = health.check(state, {"t": 0.5, "steps": 12.0})
+    assert err.what == "crossed_wall" and "also: the fluid is compressed" in str(err)
+    assert health.failures == {"crossed_wall": 1, "density": 1}
 
 
 def test_wall_solid_follows_a_rotating_tank():

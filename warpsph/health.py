@@ -129,7 +129,7 @@ class Health:
         self.rotation = wp.zeros(ng, dtype=wp.vec3, device=d)
         """Rotation (cos, sin, 0) of each wall group since t = 0, shape (groups,)."""
         self.failures: dict[str, int] = {}
-        """Number of output times at which each check failed (mode "count")."""
+        """Number of output times at which each check failed."""
         self.first_failure: str | None = None
         x_lo = self.lo.copy()
         # parking row: below and left of the lost-particle box, slots 3h apart along -x
@@ -186,35 +186,35 @@ class Health:
         row["particles_in_wall"] = float(counts[2])
         row["min_stable_dt"] = dt_min
         t, step = row["t"], int(row["steps"])
-        fail = None
+        # every failed check, most specific cause first: a particle inside a wall is also compressed
+        found = []
         if counts[0] > 0:
-            fail = self._error("nonfinite", t, step, int(first[0]), state,
-                               f"{int(counts[0])} fluid particles have a non-finite position, velocity or density")
-        elif compression > self.max_density_error:
-            fail = self._error("density", t, step, i_dense, state,
-                               f"the fluid is compressed by {100 * compression:.3g} % (rho / rho0 - 1), beyond "
-                               f"max_density_error = {100 * self.max_density_error:.3g} %")
-        elif counts[2] > 0:
+            found.append(("nonfinite", int(first[0]),
+                          f"{int(counts[0])} fluid particles have a non-finite position, velocity or density"))
+        if counts[2] > 0:
             i = int(first[2])
-            fail = self._error("crossed_wall", t, step, i, state,
-                               f"{int(counts[2])} fluid particles crossed into a wall "
-                               f"(more than dx/2 inside the solid of {self._group_near(state, i)})")
-        elif counts[1] > 0 and not self.remove_lost:
-            fail = self._error("left_domain", t, step, int(first[1]), state,
-                               f"{int(counts[1])} fluid particles left the domain box "
-                               f"{self.lo[:m.dim].round(4).tolist()} - {self.hi[:m.dim].round(4).tolist()} m")
-        elif dt_min < self.dt_floor:
-            fail = SimulationError(
-                f"the stable time step collapsed to {dt_min:.3g} s, below dt_floor = {self.dt_floor:.3g} s, "
-                f"before t = {t:.6g} s (step {step}); likely fix: {FIXES['dt_collapse']}",
-                time=t, step=step, what="dt_collapse", where="", fix=FIXES["dt_collapse"])
-        if fail is not None:
-            self.failures[fail.what] = self.failures.get(fail.what, 0) + 1
-            if self.first_failure is None:
-                self.first_failure = str(fail)
-            if self.mode == "stop":
-                return fail
-        return None
+            found.append(("crossed_wall", i, f"{int(counts[2])} fluid particles crossed into a wall "
+                                             f"(more than dx/2 inside the solid of {self._group_near(state, i)})"))
+        if compression > self.max_density_error:
+            found.append(("density", i_dense, f"the fluid is compressed by {100 * compression:.3g} % (rho / rho0 - 1), "
+                                              f"beyond max_density_error = {100 * self.max_density_error:.3g} %"))
+        if counts[1] > 0 and not self.remove_lost:
+            found.append(("left_domain", int(first[1]),
+                          f"{int(counts[1])} fluid particles left the domain box "
+                          f"{self.lo[:m.dim].round(4).tolist()} - {self.hi[:m.dim].round(4).tolist()} m"))
+        if dt_min < self.dt_floor:
+            found.append(("dt_collapse", None, f"the stable time step collapsed to {dt_min:.3g} s, below "
+                                               f"dt_floor = {self.dt_floor:.3g} s, since the last output"))
+        if not found:
+            return None
+        for what, _, _ in found:
+            self.failures[what] = self.failures.get(what, 0) + 1
+        what, i, text = found[0]
+        also = "; ".join(f[2] for f in found[1:])
+        fail = self._error(what, t, step, i, state, text, also)
+        if self.first_failure is None:
+            self.first_failure = str(fail)
+        return fail if self.mode == "stop" else None
 
     def _group_near(self, state, i: int) -> str:
         m = self.solver.model
@@ -227,16 +227,23 @@ class Health:
                 return f"wall group {g.name!r}"
         return "a wall"
 
-    def _error(self, what, t, step, i, state, text) -> SimulationError:
+    def _error(self, what, t, step, i, state, text, also="") -> SimulationError:
         m = self.solver.model
-        pos = state.x.numpy()[i][:m.dim].astype(np.float64)
-        vel = state.v.numpy()[i][:m.dim].astype(np.float64)
-        scene_index = int(self.solver.fluid_ids.numpy()[i])
-        where = f"fluid particle {scene_index} at x = {np.array2string(pos, precision=4)} m, v = " \
-                f"{np.array2string(vel, precision=3)} m/s"
-        if what == "crossed_wall":
-            where += f", in {self._group_near(state, i)}"
-        msg = (f"{text} at t = {t:.6g} s (step {step}); first: {where}; likely fix: {FIXES[what]}")
+        where = ""
+        if i is not None:
+            pos = state.x.numpy()[i][:m.dim].astype(np.float64)
+            vel = state.v.numpy()[i][:m.dim].astype(np.float64)
+            scene_index = int(self.solver.fluid_ids.numpy()[i])
+            where = f"fluid particle {scene_index} at x = {np.array2string(pos, precision=4)} m, v = " \
+                    f"{np.array2string(vel, precision=3)} m/s"
+            if what == "crossed_wall":
+                where += f", in {self._group_near(state, i)}"
+        msg = f"{text} at t = {t:.6g} s (step {step})"
+        if where:
+            msg += f"; first: {where}"
+        if also:
+            msg += f"; also: {also}"
+        msg += f"; likely fix: {FIXES[what]}"
         return SimulationError(msg, time=t, step=step, what=what, where=where, fix=FIXES[what])
 
     def stats(self) -> dict:
