@@ -73,6 +73,13 @@ def fail_on(task):
     return task["x"] ** 2
 
 
+def sleep_then_square(task):
+    import time
+
+    time.sleep(task["sleep"])
+    return task["x"] ** 2
+
+
 def always_exit(task):
     if task["x"] == 1:
         os._exit(1)
@@ -91,6 +98,19 @@ def test_two_workers_give_the_sequential_table(sequential, cluster, tmp_path):
     assert {r.row["device"] for r in sw.runs} == {"cpu"}
     for name in ("phase_lag_1", "amplitude_1", "second_omega"):
         np.testing.assert_array_equal(sw.table()[name], sequential.table()[name])
+
+
+def test_stop_lets_the_runs_under_way_finish(cluster):
+    # x = 1 is under way (3 s) when x = 0 ends and stop() turns true; x >= 2 wait for a worker
+    cluster.client.wait_for_workers(2, timeout=60)
+    tasks = [{"x": 0, "sleep": 0.2}, {"x": 1, "sleep": 3.0}] + [{"x": x, "sleep": 1.0} for x in range(2, 6)]
+    got = {}
+    report = cluster.map(sleep_then_square, tasks, on_result=lambda t, r: got.update({t["x"]: r}),
+                         stop=lambda: len(got) >= 1)
+    assert got[0] == 0 and got[1] == 1  # the run under way was not thrown away
+    assert not report.failures and report.completed == len(got)
+    # the scheduler is handed one run per worker: x >= 2 were still waiting, so they never start
+    assert report.completed == 2 and [t["x"] for t in report.not_run] == [2, 3, 4, 5]
 
 
 def test_killed_worker_loses_no_other_result(sequential, cluster, tmp_path):

@@ -62,7 +62,12 @@ def cmd_ballast_sweep(argv):
     p.add_argument("--cases", default="1,2,3", help="comma-separated cases (default 1,2,3)")
     p.add_argument("--Hs", default="0.25,0.375,0.5,0.625", help="comma-separated heights of G in m")
     p.add_argument("--out", default="ballast_out", help="output directory (default ballast_out)")
-    p.add_argument("--jobs", type=int, default=1, help="runs at once, in separate processes (default 1)")
+    p.add_argument("--jobs", "--workers", type=int, default=1, help=(
+        "runs at once, one Dask worker process each, spread over the host's GPUs with --device cuda "
+        "(default 1: in this process; needs warpsph[distributed])"))
+    p.add_argument("--scheduler", default=None, metavar="ADDRESS", help=(
+        "run on the Dask cluster at ADDRESS (tcp://host:8786): one run per worker, its device from the "
+        "worker's WARPSPH_DEVICE"))
     p.add_argument("--snapshot-dt", type=float, default=2.0, help="fig. 11 snapshot interval in s (default 2)")
     p.add_argument("--time-budget", type=float, default=None, help="start no run after this many seconds")
     add_common(p, t_end=10.0, dx=0.01)
@@ -76,12 +81,13 @@ def cmd_ballast_sweep(argv):
     Hs = [float(h) for h in a.Hs.split(",")]
     os.makedirs(a.out, exist_ok=True)
     snaps = {(c, max(Hs)): a.snapshot_dt for c in (2, 3) if c in cases}
-    executor = None
-    if a.jobs > 1:
-        import multiprocessing as mp
-        from concurrent.futures import ProcessPoolExecutor
+    from .executors import make_executor
 
-        executor = ProcessPoolExecutor(a.jobs, mp_context=mp.get_context("spawn"))
+    if a.scheduler and a.jobs > 1:
+        raise ValueError("--jobs and --scheduler exclude each other: the cluster at --scheduler has its own workers")
+    executor = None
+    if a.scheduler or a.jobs > 1:
+        executor = make_executor(a.scheduler or a.jobs, device=a.device)
     kw = dict(cfl=a.cfl)
     sweep = ws.sweeps.ballast(cases, Hs, dx=a.dx, device=a.device, t_end=a.t_end, output_dt=a.output_dt or 0.02,
                               csv=os.path.join(a.out, "ballast_table.csv"), series_dir=os.path.join(a.out, "runs"),
@@ -89,13 +95,17 @@ def cmd_ballast_sweep(argv):
                               echo=None if a.quiet else (lambda r: print(json.dumps(r, default=float), flush=True)),
                               time_budget=a.time_budget, **kw)
     if executor:
-        executor.shutdown()
+        executor.close()
     sweep.plot_roll(os.path.join(a.out, "ballast_fig10.png"), title=f"dx = {a.dx} m, {a.device}")
     if all(any(r.case == c and r.H == max(Hs) for r in sweep.runs) for c in (2, 3)):
         sweep.plot_snapshots(os.path.join(a.out, "ballast_fig11.png"), runs=((2, max(Hs)), (3, max(Hs))))
     print(format_table(sweep.table()))
     if sweep.skipped:
         print(f"skipped (time budget): {sweep.skipped}")
+    for f in sweep.failures:
+        print(f"FAILED case {f.task['case']}, H = {f.task['H']:g} after {f.attempts} attempt(s): {f.error}")
+    if sweep.failures:
+        raise SystemExit(1)
 
 
 @command("ballast-hydrostatics", "the ballast ship's stability: GM with and without free surfaces, GZ curves")

@@ -96,7 +96,12 @@ def cmd_slosh_sweep(argv):
     p.add_argument("--plot", action="store_true", help="write the figures (default when --out is given)")
     p.add_argument("--series", action="store_true", help="keep every run's time series as OUT/series/omega_W.csv")
     p.add_argument("--fit-plots", default="", help="comma list of omegas whose time series and fits to plot (figs. 4-5)")
-    p.add_argument("--workers", type=int, default=1, help="runs at a time, in separate processes (default 1)")
+    p.add_argument("--workers", type=int, default=1, help=(
+        "runs at a time, one Dask worker process each, spread over the host's GPUs with --device cuda "
+        "(default 1: in this process; needs warpsph[distributed])"))
+    p.add_argument("--scheduler", default=None, metavar="ADDRESS", help=(
+        "run on the Dask cluster at ADDRESS (tcp://host:8786): one run per worker, its device from the "
+        "worker's WARPSPH_DEVICE"))
     p.add_argument("--health", choices=["stop", "count", "off"], default="count",
                    help="health checks of each run: stop it at the first failure, count failures (default), or off")
     p.add_argument("--quiet", action="store_true", help="no per-run lines on stderr")
@@ -121,12 +126,13 @@ def cmd_slosh_sweep(argv):
                              f"{row['wall_seconds']:.1f} s {row['error']}\n")
             sys.stderr.flush()
 
-    executor = None
-    if a.workers > 1:
-        import multiprocessing
-        from concurrent.futures import ProcessPoolExecutor
+    from .executors import make_executor
 
-        executor = ProcessPoolExecutor(max_workers=a.workers, mp_context=multiprocessing.get_context("spawn"))
+    if a.scheduler and a.workers > 1:
+        raise ValueError("--workers and --scheduler exclude each other: the cluster at --scheduler has its own workers")
+    executor = None
+    if a.scheduler or a.workers > 1:
+        executor = make_executor(a.scheduler or a.workers, device=a.device)
     try:
         sw = sweeps.sloshing(omegas, a.dx, a.device, periods=a.periods, skip_periods=a.skip_periods,
                              samples_per_period=a.samples_per_period, csv=csv, series_dir=series_dir,
@@ -134,7 +140,9 @@ def cmd_slosh_sweep(argv):
                              health=a.health)
     finally:
         if executor:
-            executor.shutdown()
+            executor.close()
+    for f in sw.failures:
+        sys.stderr.write(f"  FAILED omega {f.task['omega']:g} after {f.attempts} attempt(s): {f.error}\n")
     figures = []
     if a.plot or a.out:
         fit_omegas = [float(v) for v in a.fit_plots.split(",") if v.strip()]
@@ -146,4 +154,7 @@ def cmd_slosh_sweep(argv):
                       "omega": tb["omega"].tolist(), "amplitude_1": tb["amplitude_1"].tolist(),
                       "phase_lag_1_deg": [math.degrees(v) for v in tb["phase_lag_1"]],
                       "second_omega": tb["second_omega"].tolist(),
-                      "wall_seconds_total": float(sum(tb["wall_seconds"]))}, indent=1))
+                      "wall_seconds_total": float(sum(tb["wall_seconds"])),
+                      "failed_omega": [f.task["omega"] for f in sw.failures], "skipped_omega": sw.skipped}, indent=1))
+    if sw.failures:
+        sys.exit(1)

@@ -85,7 +85,8 @@ class Executor:
         """Runs ``fn(task)`` for every task (``fn`` module-level, ``task`` a dict of plain values) and
         calls ``on_result(task, result)`` in this process as each finishes, in completion order. A
         task that fails is submitted again up to ``retries`` times, then reported in the returned
-        report. ``stop()``, checked after each result, cancels the tasks not finished when true."""
+        report. ``stop()`` is checked after each result: once true, the tasks not yet started are
+        cancelled (listed in ``not_run``) and the ones under way finish."""
         raise NotImplementedError
 
     def close(self):
@@ -148,6 +149,8 @@ class _DaskExecutor(Executor):
     client = None
 
     def map(self, fn, tasks, *, on_result, retries=1, stop=None):
+        from collections import deque
+
         from distributed import as_completed
 
         _check_retries(retries)
@@ -157,6 +160,10 @@ class _DaskExecutor(Executor):
             return report
         attempts = [0] * len(tasks)
         pending = {}
+        # the scheduler sees only as many tasks as the workers have threads: each worker holds the
+        # run it is doing and nothing else, so a run goes to whichever device frees first, a worker
+        # that dies takes no waiting run with it, and a stopped sweep leaves nothing half-queued
+        waiting = deque(range(len(tasks)))
 
         def submit(i):
             attempts[i] += 1
@@ -166,37 +173,47 @@ class _DaskExecutor(Executor):
             pending[fut.key] = (i, fut)
             return fut
 
-        ac = as_completed([submit(i) for i in range(len(tasks))])
+        def top_up():
+            capacity = max(1, sum(self.client.nthreads().values()))
+            while waiting and len(pending) < capacity:
+                ac.add(submit(waiting.popleft()))
+
+        ac = as_completed()
+        draining = False
         try:
+            top_up()
             for fut in ac:
-                i, _ = pending.pop(fut.key)
+                i = pending.pop(fut.key)[0]
                 if fut.status == "finished":
                     try:
                         result = fut.result()
                     except Exception as err:  # noqa: BLE001 - the result could not be fetched
-                        self._retry_or_report(i, err, attempts, retries, submit, ac, report, tasks)
-                        continue
-                    fut.release()
-                    report.completed += 1
-                    on_result(tasks[i], result)
-                    if stop is not None and stop():
-                        break
+                        self._retry_or_report(i, err, attempts, retries, waiting, report, tasks)
+                    else:
+                        fut.release()
+                        report.completed += 1
+                        on_result(tasks[i], result)
+                        if stop is not None and not draining and stop():
+                            draining = True  # the runs under way finish, the waiting ones never start
+                            report.not_run.extend(tasks[k] for k in sorted(waiting))
+                            waiting.clear()
                 else:
                     # "error": the task raised, or its worker died too often (KilledWorker);
                     # "cancelled"/"lost": the scheduler dropped it
                     err = fut.exception() if fut.status == "error" else RuntimeError(f"task {fut.status}")
-                    self._retry_or_report(i, err, attempts, retries, submit, ac, report, tasks)
+                    self._retry_or_report(i, err, attempts, retries, waiting, report, tasks)
+                top_up()
         except KeyboardInterrupt:
             report.interrupted = True
-        if pending:
+        if pending or waiting:
             self.client.cancel([f for _, f in pending.values()])
-            report.not_run.extend(tasks[i] for i, _ in sorted(pending.values(), key=lambda p: p[0]))
+            report.not_run.extend(tasks[k] for k in sorted([i for i, _ in pending.values()] + list(waiting)))
         return report
 
     @staticmethod
-    def _retry_or_report(i, err, attempts, retries, submit, ac, report, tasks):
+    def _retry_or_report(i, err, attempts, retries, waiting, report, tasks):
         if attempts[i] <= retries:
-            ac.add(submit(i))
+            waiting.appendleft(i)
         else:
             report.failures.append(Failure(tasks[i], _describe(err), attempts[i]))
 
@@ -251,8 +268,6 @@ class LocalCluster(_DaskExecutor):
         self.devices = devices
         import dask
 
-        # saturation 1: a worker holds only the task it runs, so a run goes to whichever device
-        # frees first, and a worker that dies takes no queued bystander down with it
         config = {"distributed.scheduler.worker-saturation": 1.0}
         options = {"host": "127.0.0.1", "dashboard_address": ":0" if dashboard else None}
         if allowed_failures is not None:
@@ -375,8 +390,8 @@ def run_sweep(executor, fn: Callable, tasks, *, device: str, on_result: Callable
               what: str = "run") -> MapReport:
     """A sweep's runs on ``executor`` (anything :func:`make_executor` takes): starts the executor
     when the sweep built it and closes it after, and warns about failed and cancelled runs (which
-    the report lists, with their tasks). ``stop``: the sweep's time budget; on a Dask executor it
-    cancels every run not finished, on :class:`Sequential` it starts no further run."""
+    the report lists, with their tasks). ``stop``: the sweep's time budget: once true no further run
+    starts, the ones under way finish."""
     import warnings
 
     ex = make_executor(executor, device=device)
