@@ -222,6 +222,7 @@ def test_oversized_fixed_dt_is_refused_or_stopped():
             ws.run(scene, t_end=1.0, output_dt=0.01, dt=3 * lim["limit"], force_dt=True)
     assert info.value.what in ("density", "nonfinite", "crossed_wall", "left_domain")
     assert info.value.time < 0.2
+    assert info.value.fix.startswith("reduce the fixed dt") and "3 times the stability limit" in info.value.fix
 
 
 def test_fixed_dt_within_the_limit_is_used_exactly():

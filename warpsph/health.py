@@ -238,13 +238,21 @@ class Health:
                     f"{np.array2string(vel, precision=3)} m/s"
             if what == "crossed_wall":
                 where += f", in {self._group_near(state, i)}"
+        fix = FIXES[what]
+        dt_fixed = self.solver.dt_fixed
+        if dt_fixed > 0:
+            lim = stability_limit(m.scene, cfl=self.solver.cfl)["limit"]
+            if dt_fixed > lim:
+                # a forced fixed dt beyond the limit is the first suspect, whatever check failed
+                fix = (f"reduce the fixed dt = {dt_fixed:.3g} s, {dt_fixed / lim:.3g} times the stability limit "
+                       f"{lim:.3g} s (or leave dt=None); else " + fix)
         msg = f"{text} at t = {t:.6g} s (step {step})"
         if where:
             msg += f"; first: {where}"
         if also:
             msg += f"; also: {also}"
-        msg += f"; likely fix: {FIXES[what]}"
-        return SimulationError(msg, time=t, step=step, what=what, where=where, fix=FIXES[what])
+        msg += f"; likely fix: {fix}"
+        return SimulationError(msg, time=t, step=step, what=what, where=where, fix=fix)
 
     def stats(self) -> dict:
         """Summary for ``result.stats``."""
