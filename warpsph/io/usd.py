@@ -54,7 +54,9 @@ _BODY_KEYS = ("roll", "heave", "sway", "pitch", "yaw", "moment", "fx", "fy", "fz
 
 def colormap(values, lo: float, hi: float) -> np.ndarray:
     """Colours (n, 3) in 0..1 of ``values`` on the linear scale ``lo``-``hi`` (clipped)."""
-    s = np.clip((np.asarray(values, dtype=np.float64) - lo) / max(hi - lo, 1e-300), 0.0, 1.0)
+    # non-finite values (a run going unstable between two health checks) take the low colour
+    v = np.nan_to_num(np.asarray(values, dtype=np.float64), nan=lo, posinf=hi, neginf=lo)
+    s = np.clip((v - lo) / max(hi - lo, 1e-300), 0.0, 1.0)
     pos = s * (len(VIRIDIS) - 1)
     i = np.minimum(pos.astype(np.int64), len(VIRIDIS) - 2)
     f = (pos - i)[:, None]
