@@ -134,7 +134,8 @@ def run_sloshing(omega: float, dx: float, device: str = "cpu", *, periods: float
     if run_kwargs.get("output_dt") is None:
         run_kwargs["output_dt"] = period / samples_per_period
     # jets that reach the lid near resonance compress single particles beyond the run's default
-    # 5 % bound; count those events in the table instead of stopping the whole run
+    # density bound (5 % when the CPU sweep in docs/validation/sloshing.md ran); count those events
+    # in the table instead of stopping the whole run
     run_kwargs.setdefault("health", "count")
     start = time.perf_counter()
     error = ""
