@@ -21,20 +21,20 @@ if [ "${SMOKE:-0}" = 1 ]; then
   TP="--only sloshing_tank,dambreak_2d_10k --steps 4 --no-neighbours"
   CD="--resolutions 10"; CH="--resolutions 10 --t-end 0.1"
   SL="--dx 0.01 --conv-dx 0.01 --conv-omega 8 --omega 8:10:2 --periods 2 --budget-s 60"
-  BA="--dx 0.05 --t-end 0.2 --Hs 0.5 --cases 2 --flume-t-end 0 --time-budget 30"
+  BA="--dx 0.04 --t-end 0.2 --Hs 0.5 --cases 2 --flume-t-end 0 --time-budget 30"
 else
   TP=""; CD="--resolutions 50,100,200,400"; CH="--resolutions 20,40,80,160 --t-end 2.0"
-  SL="--dx 0.002 --budget-s 300 --workers 4"
-  BA="--dx 0.01 --t-end 10 --time-budget 300"
+  SL="--dx 0.002 --budget-s 170 --workers 4"
+  BA="--dx 0.01 --t-end 10 --time-budget 140"
 fi
 nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv 2>/dev/null
 if [ "$part" = a ]; then
-  run throughput 230 python3 benchmarks/throughput.py --device "$dev" --out "$out/res/throughput" $TP
-  run convergence_dambreak 150 python3 benchmarks/convergence.py --case dambreak --device "$dev" $CD --out "$out/res/convergence_dambreak"
-  run convergence_hydrostatic 80 python3 benchmarks/convergence.py --case hydrostatic --device "$dev" $CH --out "$out/res/convergence_hydrostatic"
-  run sloshing_timing_convergence 100 python3 benchmarks/sloshing_gpu.py --device "$dev" $SL --skip sweep --out "$out/res/sloshing_tc"
+  run throughput 180 python3 benchmarks/throughput.py --device "$dev" --out "$out/res/throughput" $TP
+  run convergence_dambreak 120 python3 benchmarks/convergence.py --case dambreak --device "$dev" $CD --out "$out/res/convergence_dambreak"
+  run convergence_hydrostatic 60 python3 benchmarks/convergence.py --case hydrostatic --device "$dev" $CH --out "$out/res/convergence_hydrostatic"
+  run sloshing_timing_convergence 90 python3 benchmarks/sloshing_gpu.py --device "$dev" $SL --skip sweep --out "$out/res/sloshing_tc"
 else
-  run sloshing_sweep 320 python3 benchmarks/sloshing_gpu.py --device "$dev" $SL --skip timing,convergence --out "$out/res/sloshing_sweep"
+  run sloshing_sweep 200 python3 benchmarks/sloshing_gpu.py --device "$dev" $SL --skip timing,convergence --out "$out/res/sloshing_sweep"
   run ballast 250 python3 benchmarks/ballast_gpu.py --device "$dev" $BA --out "$out/res/ballast"
 fi
 tar czf "$out/results_$part.tgz" -C "$out/res" . && rm -rf "$out/res"

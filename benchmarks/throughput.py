@@ -129,7 +129,7 @@ def cases(device_is_cuda: bool, only: list[str] | None):
     for n in sizes_3d:
         res = int(round((n / 2) ** (1 / 3)))
         out.append((f"dambreak_3d_{n // 1000}k", lambda res=res: ws.scenes.dam_break(resolution=res, dim=3),
-                    100 if device_is_cuda else 10, big))
+                    64 if device_is_cuda else 10, big[:3]))
     out.append(("sloshing_tank_dx0.002", lambda: ws.scenes.sloshing_tank(omega=4.0, dx=0.002),
                 4000 if device_is_cuda else 100, small))
     out.append(("ballast_ship_dx0.01", lambda: ws.scenes.ballast_ship(case=3, H=0.5, dx=0.01),
