@@ -29,6 +29,8 @@ else
 fi
 nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv 2>/dev/null
 if [ "$part" = a ]; then
+  run check_tiled 60 python3 benchmarks/check_tiled.py --device "$dev"
+  grep -q "tiled passes agree" "$out/res/check_tiled.log" || { export WARPSPH_TILED=0; echo "   tiled passes OFF"; }
   run throughput 180 python3 benchmarks/throughput.py --device "$dev" --out "$out/res/throughput" $TP
   run convergence_dambreak 120 python3 benchmarks/convergence.py --case dambreak --device "$dev" $CD --out "$out/res/convergence_dambreak"
   run convergence_hydrostatic 60 python3 benchmarks/convergence.py --case hydrostatic --device "$dev" $CH --out "$out/res/convergence_hydrostatic"

@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import importlib
 import math
+import os
 
 import numpy as np
 import warp as wp
@@ -160,6 +161,8 @@ class Solver:
         self.wall_force = wp.zeros(max(nw, 1), dtype=wp.vec3, device=d)
         """Force of the fluid on each wall particle (N; N/m in 2D), shape (n_wall,)."""
         self.maxima = wp.zeros(2, dtype=float, device=d)
+        if tiled is None and os.environ.get("WARPSPH_TILED") in ("0", "1"):
+            tiled = os.environ["WARPSPH_TILED"] == "1"  # a benchmark's override of the default
         self.tiled = (d.is_cuda and model.n < self.TILED_BELOW) if tiled is None else bool(tiled)
         self.lanes = int(lanes)
         self._dims = wp.vec3i(*model.grid_dims)
