@@ -39,7 +39,7 @@ def run_hydrostatic(n_depth: int, device: str, t_end: float):
 def run_martin_moyce(resolution: int, device: str):
     scene = ws.scenes.dam_break(resolution=resolution)
     ts = scene.params["time_scale"]
-    res = ws.run(scene, t_end=2.6 / ts, device=device, output_dt=0.02 / ts)
+    res = ws.run(scene, t_end=2.6 / ts, device=device, output_dt=0.02 / ts, health="count")
     T, Z = res.times * ts, res.series["front"] / scene.params["a"]
     out = {}
     for ref in ("martin_moyce", "koshizuka_oka"):
@@ -56,7 +56,7 @@ def run_lobovsky(resolution: int, device: str):
     scene = ws.scenes.dam_break(case="lobovsky", resolution=resolution)
     ts = scene.params["time_scale"]
     # sample the impact finely: the sensor of Lobovsky et al. recorded at 20 kHz
-    res = ws.run(scene, t_end=3.5 / ts, device=device, output_dt=0.005 / ts)
+    res = ws.run(scene, t_end=3.5 / ts, device=device, output_dt=0.005 / ts, health="count")
     p_nd = res.series["p2"] / (scene.rho0 * 9.81 * scene.params["H"])
     pk = ws.analysis.lobovsky_first_peak(res.times * ts, p_nd)
     # averaged over the acoustic ringing period of the weakly compressible impact (docstring of
