@@ -43,7 +43,7 @@ def neighbours_per_particle(scene, device: str) -> float:
 
 
 def time_steps(scene, device: str, *, steps: int, block: int | None = None, graph: bool | None = None,
-               solver_options: dict | None = None, cell_factor: float = 1.0, reorder_every: int = 0) -> dict:
+               solver_options: dict | None = None, cell_factor: float | None = 1.0, reorder_every: int = 0) -> dict:
     """Seconds for ``steps`` steps of the solver on ``device`` after a warm-up.
 
     With ``reorder_every`` the fluid is sorted by cell between blocks, as ``ws.run`` does.

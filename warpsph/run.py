@@ -117,7 +117,8 @@ def run(
         block: steps launched between two looks at the clock (default 2 on the CPU, 32 on CUDA).
         graph: capture blocks of steps as CUDA graphs (default: on CUDA).
         tuning: performance knobs that do not change the physics: ``cell_factor`` (hash-grid cell
-            over the kernel support, default 1), ``tiled`` and ``lanes`` (see :class:`warpsph.solver.Solver`).
+            over the kernel support, default 0.5 in 2D on CUDA, else 1), ``tiled`` and ``lanes`` (see
+            :class:`warpsph.solver.Solver`).
         reorder_every: sort the fluid particles by grid cell every this many steps (default 256 on
             CUDA, 0 = never on the CPU); ``Result.particles`` is given back in the original order.
         writers: frame writers (objects with ``dt``, ``open(scene, solver)``, ``write(frame)`` and
@@ -186,7 +187,7 @@ def run(
     setup_start = time.perf_counter()
     with wp.ScopedDevice(wp_device):
         tuning = dict(tuning or {})
-        model = Model(scene, wp_device, cell_factor=tuning.pop("cell_factor", 1.0))
+        model = Model(scene, wp_device, cell_factor=tuning.pop("cell_factor", None))
         solver = Solver(model, cfl=cfl, dt_max=dt_max, dt_fixed=float(dt or 0.0), **tuning)
         state_a = solver.make_state()
         state_b = solver.make_state()

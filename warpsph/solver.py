@@ -46,7 +46,7 @@ def _floats(a: np.ndarray, device) -> wp.array:
 class Model:
     """Static data of a scene on a device: particle masses and kinds, constants, the hash grid."""
 
-    def __init__(self, scene: Scene, device, *, cell_factor: float = 1.0):
+    def __init__(self, scene: Scene, device, *, cell_factor: float | None = None):
         self.scene = scene
         self.device = wp.get_device(device)
         self.dim = scene.dim
@@ -76,6 +76,10 @@ class Model:
         self.params = prm
         """Constants of the fluid passes (:class:`warpsph.kernels.params.FluidParams`)."""
         lo, hi = scene.domain
+        if cell_factor is None:
+            # measured on the GPU (docs/performance.md): cells of h beat cells of 2h by 5-20 % in 2D,
+            # no gain in 3D; the CPU keeps cells of 2h (not measured there)
+            cell_factor = 0.5 if (scene.dim == 2 and self.device.is_cuda) else 1.0
         if not (0.2 <= cell_factor <= 2.0):
             raise ValueError(f"cell_factor={cell_factor} must lie in 0.2..2 (hash-grid cell / kernel support)")
         cell = 2.0 * scene.h * cell_factor
