@@ -22,7 +22,7 @@ from .scene import ComponentSpec, Scene, WallGroup
 # keyword arguments of component specs by meaning, so that a spec can be moved into a batch
 _GROUP_KEYS = {"group", "rotation", "body", "flap"}
 _POINT_KEYS = {"pivot", "cog", "hinge"}
-_NAME_KEYS = {"name"}
+_NAME_KEYS = {"name", "prefix"}
 _PLAIN = (int, float, bool, str, type(None))
 
 SHARED = ("dim", "dx", "h", "kernel", "rho0", "c0", "eos", "gamma", "mu", "delta", "alpha_av", "boundary")

@@ -104,6 +104,9 @@ def cmd_slosh_sweep(argv):
         "worker's WARPSPH_DEVICE"))
     p.add_argument("--health", choices=["stop", "count", "off"], default="count",
                    help="health checks of each run: stop it at the first failure, count failures (default), or off")
+    p.add_argument("--batch", type=int, default=0, metavar="N", help=(
+        "run the frequencies N at a time as one batched scene on the device (0: one run each; "
+        "members share c0 and dt)"))
     p.add_argument("--quiet", action="store_true", help="no per-run lines on stderr")
     _tank_args(p)
     physics_args(p)
@@ -137,7 +140,7 @@ def cmd_slosh_sweep(argv):
         sw = sweeps.sloshing(omegas, a.dx, a.device, periods=a.periods, skip_periods=a.skip_periods,
                              samples_per_period=a.samples_per_period, csv=csv, series_dir=series_dir,
                              scene_kwargs=_scene_kwargs(a), executor=executor, echo=echo, cfl=a.cfl,
-                             health=a.health)
+                             health=a.health, batch=a.batch if a.batch > 1 else False)
     finally:
         if executor:
             executor.close()

@@ -21,12 +21,14 @@ class SloshingSeries(Component):
 
     passes = []
 
-    def __init__(self, solver, *, rotation: str, width: float):
+    def __init__(self, solver, *, rotation: str, width: float, prefix: str = ""):
         super().__init__(solver)
         if not width > 0:
             raise ValueError(f"width={width} must be a positive tank width (m)")
         self.rotation = rotation
         self.width = float(width)
+        self.prefix = prefix
+        """Prepended to the series names (a batch of scenes gives each member its own)."""
         self._source = None
 
     def _rotation(self):
@@ -45,4 +47,5 @@ class SloshingSeries(Component):
         rot = self._rotation()
         row = rot.series(state)
         per_m = row[f"{rot.name}.moment"]
-        return {"roll": row[f"{rot.name}.angle"], "moment": per_m * self.width, "moment_per_m": per_m}
+        p = self.prefix
+        return {f"{p}roll": row[f"{rot.name}.angle"], f"{p}moment": per_m * self.width, f"{p}moment_per_m": per_m}

@@ -163,10 +163,57 @@ def run_sloshing(omega: float, dx: float, device: str = "cpu", *, periods: float
                        fit1=fit1, fit2=fit2)
 
 
+def run_sloshing_batch(omegas, dx: float, device: str = "cpu", *, periods: float = 5.0, skip_periods: float = 1.0,
+                       samples_per_period: int = 40, scene_kwargs: dict | None = None,
+                       **run_kwargs) -> list[SloshingRun]:
+    """Several frequencies as one batched run (:mod:`warpsph.batch`): one set of launches per step.
+
+    The members share the solver's constants, so they take one speed of sound, the largest that
+    any of them would choose alone (unless ``scene_kwargs`` gives ``c0``), and one time step; each
+    runs ``periods`` of its own period and is fitted as in :func:`run_sloshing`. The output
+    interval is that of the fastest member. ``health_failures`` counts the whole batch's events.
+    """
+    import warpsph as ws
+    from . import batch
+    from .analysis.sloshing import fit_moment
+
+    omegas = [float(w) for w in np.atleast_1d(omegas)]
+    sk = dict(scene_kwargs or {})
+    if sk.get("c0") is None:
+        sk["c0"] = max(ws.scenes.sloshing_tank(w, dx, **sk).c0 for w in omegas)
+    scenes = [ws.scenes.sloshing_tank(w, dx, **sk) for w in omegas]
+    periods_s = [2.0 * math.pi / w for w in omegas]
+    t_ends = [periods * p for p in periods_s]
+    if run_kwargs.get("output_dt") is None:
+        run_kwargs["output_dt"] = min(periods_s) / samples_per_period
+    run_kwargs.setdefault("health", "count")
+    start = time.perf_counter()
+    results = batch.run_batch(scenes, t_ends, device=device, **run_kwargs)
+    seconds = time.perf_counter() - start
+    runs = []
+    for w, scene, res in zip(omegas, scenes, results):
+        fit1 = fit_moment(res.times, res.series["moment"], w, skip_periods=skip_periods, harmonics=1)
+        fit2 = fit_moment(res.times, res.series["moment"], w, skip_periods=skip_periods, harmonics=2)
+        row = {"omega": w, "omega_over_natural": w / scene.params["natural_omega"], "dx": float(dx),
+               "periods": float(periods), "fluid_particles": scene.n_fluid, "particles": scene.n_particles,
+               "steps": res.stats["steps"], "wall_seconds": res.stats["wall_seconds"],
+               "device": res.stats["device"] + f" (batch of {len(omegas)})", "c0": scene.c0,
+               "max_density_error": float("nan"),
+               "health_failures": int(sum((res.stats.get("health") or {}).get("failures", {}).values())),
+               "error": "", "amplitude_1": fit1.amplitude, "phase_lag_1": fit1.phase_lag,
+               "relative_residual_1": fit1.relative_residual, "amplitude_2": fit2.amplitude,
+               "phase_lag_2": fit2.phase_lag, "second_amplitude": fit2.second_amplitude,
+               "second_omega": fit2.second_omega, "second_phase": fit2.second_phase,
+               "relative_residual_2": fit2.relative_residual, "total_seconds": seconds}
+        runs.append(SloshingRun(row=row, times=res.times, roll=res.series["roll"], moment=res.series["moment"],
+                                fit1=fit1, fit2=fit2))
+    return runs
+
+
 def sloshing(omegas, dx: float = 0.002, device: str = "cpu", *, periods: float = 5.0, skip_periods: float = 1.0,
              samples_per_period: int = 40, csv: str | None = None, series_dir: str | None = None,
              scene_kwargs: dict | None = None, executor=None, echo=None, time_budget: float | None = None,
-             coverage_first: bool = False, **run_kwargs) -> SloshingSweep:
+             coverage_first: bool = False, batch: bool | int = False, **run_kwargs) -> SloshingSweep:
     """Forced-roll sloshing at every ``omegas`` (rad/s; an array, or a string "1:10:0.25" / "2,4,8").
 
     Each run lasts ``periods`` roll periods (5, as in the paper), records ``samples_per_period``
@@ -183,6 +230,9 @@ def sloshing(omegas, dx: float = 0.002, device: str = "cpu", *, periods: float =
     executor, runs not yet started are cancelled); ``coverage_first``: run the frequencies coarse
     grid first (every 2^k-th, then the points between), so that a sweep cut short by the budget
     still spans the whole range. The result's ``skipped`` lists the frequencies not run.
+    ``batch``: run the frequencies together as batched scenes (:func:`run_sloshing_batch`), all
+    of them at once (``True``) or in groups of that many (an int), grouped by similar duration;
+    the sequential path only (with ``executor`` each worker runs single frequencies).
     """
     from .scenes.sloshing import natural_frequency
 
@@ -234,7 +284,20 @@ def sloshing(omegas, dx: float = 0.002, device: str = "cpu", *, periods: float =
             if echo:
                 echo(run.row)
 
-        if executor is None:
+        if batch and executor is None:
+            size = omegas.size if batch is True else max(1, int(batch))
+            # members of a batch share one time step and run to the longest member's end: group
+            # frequencies of similar period
+            by_period = sorted(range(omegas.size), key=lambda k: -omegas[k])
+            for g in range(0, omegas.size, size):
+                group = [float(omegas[k]) for k in by_period[g:g + size]]
+                if out_of_time():
+                    skipped.extend(group)
+                    continue
+                kw = {k: v for k, v in job_args(group[0]).items() if k not in ("omega", "series_csv")}
+                for run in run_sloshing_batch(group, **kw):
+                    done(run)
+        elif executor is None:
             for k in order:
                 if out_of_time():
                     skipped.append(float(omegas[k]))

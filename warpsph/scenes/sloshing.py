@@ -79,7 +79,7 @@ def sloshing_tank(omega: float, dx: float = 0.002, *, amplitude: float = math.ra
     b.add_component(prescribed_rotation("tank", pivot=pivot, amplitude=amplitude, omega=omega,
                                         ramp_time=ramp_time, name="tank"))
     b.add_component(ComponentSpec("warpsph.sloshing", "SloshingSeries",
-                                  dict(rotation="tank", width=float(width))))
+                                  dict(rotation="tank", width=float(width), prefix="")))
     b.width = float(width)
     b.name = "sloshing_tank"
     b.params = {"omega": float(omega), "amplitude": float(amplitude), "period": 2.0 * math.pi / omega,

@@ -1,0 +1,41 @@
+"""Batched scenes: members placed apart never interact, and a batched sweep gives the sweep's table."""
+
+import numpy as np
+import pytest
+
+import warpsph as ws
+from warpsph import batch
+
+
+def test_batched_members_equal_their_solo_runs():
+    # with the time step pinned by dt_max, a member's trajectory is its solo trajectory to rounding
+    a = ws.scenes.dam_break(dx=0.0146, c0=30.0)
+    b = ws.scenes.dam_break(dx=0.0146, c0=30.0, a=0.1)
+    kw = dict(output_dt=0.01, dt_max=5e-5)
+    members = batch.run_batch([a, b], t_end=[0.05, 0.08], **kw)
+    for scene, t_end, res in zip([a, b], [0.05, 0.08], members):
+        solo = ws.run(scene, t_end=t_end, **kw)
+        np.testing.assert_allclose(res.times, solo.times)
+        np.testing.assert_allclose(res.series["front"], solo.series["front"], rtol=2e-5)
+        np.testing.assert_allclose(res.series["tank.fy"], solo.series["tank.fy"], rtol=1e-3)
+    assert members[0].stats["batch_members"] == 2
+
+
+def test_batch_refuses_members_with_other_constants():
+    a = ws.scenes.dam_break(resolution=10, c0=30.0)
+    b = ws.scenes.dam_break(resolution=10, c0=40.0)
+    with pytest.raises(ValueError, match="c0"):
+        batch.combine([a, b])
+
+
+def test_batched_sloshing_sweep_matches_the_sequential_sweep():
+    omegas = [6.0, 8.0]
+    batched = ws.sweeps.sloshing(omegas, dx=0.01, periods=2, skip_periods=0.5, batch=True)
+    c0 = batched.runs[0].row["c0"]
+    sequential = ws.sweeps.sloshing(omegas, dx=0.01, periods=2, skip_periods=0.5, scene_kwargs=dict(c0=c0))
+    for rb, rs in zip(batched.runs, sequential.runs):
+        assert rb.row["omega"] == rs.row["omega"]
+        # a batch takes the smallest time step and the fastest member's output interval, so the
+        # fits differ by the scheme's own error, not more
+        assert rb.row["amplitude_1"] == pytest.approx(rs.row["amplitude_1"], rel=0.05)
+        assert rb.row["phase_lag_1"] == pytest.approx(rs.row["phase_lag_1"], abs=0.05)
