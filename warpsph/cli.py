@@ -112,6 +112,10 @@ def cmd_dambreak(argv):
         for ref in ("martin_moyce", "koshizuka_oka"):
             e = ws.analysis.front_error(res.times * ts, res.series["front"] / a.a, reference=ref)
             extra[f"front_rms_error_vs_{ref}"] = e.rms
+            # the experiments' clocks started as the gate began to lift (docs/validation.md)
+            f = ws.analysis.front_error(res.times * ts, res.series["front"] / a.a, reference=ref, fit_delay=True)
+            extra[f"front_rms_error_vs_{ref}_start_delay_fitted"] = f.rms
+            extra[f"start_delay_{ref}_T"] = f.delay
     else:
         H = scene.params["H"]
         pk = ws.analysis.lobovsky_first_peak(res.times * ts, res.series["p2"] / (scene.rho0 * 9.81 * H))
