@@ -25,7 +25,8 @@ _POINT_KEYS = {"pivot", "cog", "hinge"}
 _NAME_KEYS = {"name", "prefix"}
 _PLAIN = (int, float, bool, str, type(None))
 
-SHARED = ("dim", "dx", "h", "kernel", "rho0", "c0", "eos", "gamma", "mu", "delta", "alpha_av", "boundary")
+SHARED = ("dim", "dx", "h", "kernel", "rho0", "c0", "eos", "gamma", "mu", "delta", "alpha_av", "boundary",
+          "wall_pressure_floor")
 
 
 def prefix(k: int) -> str:

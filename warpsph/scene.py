@@ -81,6 +81,8 @@ class Scene:
     name: str = "scene"
     params: dict[str, Any] = field(default_factory=dict)
     """The scene's own parameters, recorded in outputs."""
+    wall_pressure_floor: float | None = None
+    """Smallest wall pressure of the Adami extrapolation (Pa), None for none (see SceneBuilder)."""
 
     @property
     def n_fluid(self) -> int:
@@ -135,6 +137,10 @@ class SceneBuilder:
         gravity: magnitude of g (m/s^2), acting along -y.
         boundary: "adami" (generalised wall boundary, default) or "dynamic" (dynamic boundary particles).
         wall_layers: number of wall particle layers of box walls (default: enough for 2h).
+        wall_pressure_floor: smallest pressure (Pa) that the Adami extrapolation gives a wall
+            particle; None (default) keeps the extrapolated value, tension included. 0 stops walls
+            from pulling fluid in: under a lid the extrapolation (p_f + rho (g - a_w) . r) turns
+            negative beside a splash and draws it into the wall (docs/validation/sloshing.md).
     """
 
     def __init__(
@@ -156,6 +162,7 @@ class SceneBuilder:
         gravity: float = 9.81,
         boundary: str = "adami",
         wall_layers: int | None = None,
+        wall_pressure_floor: float | None = None,
     ):
         if dim not in (2, 3):
             raise ValueError(f"dim={dim} must be 2 or 3")
@@ -196,6 +203,9 @@ class SceneBuilder:
         self.g = float(gravity)
         self.boundary = boundary
         self.wall_layers = wall_layers or int(math.ceil(2.0 * self.h / self.dx))
+        if wall_pressure_floor is not None and not math.isfinite(wall_pressure_floor):
+            raise ValueError(f"wall_pressure_floor={wall_pressure_floor} must be a finite pressure (Pa) or None")
+        self.wall_pressure_floor = wall_pressure_floor
         self._fluid: list[tuple[np.ndarray, np.ndarray, float]] = []  # positions, volumes, surface
         self._walls: list[tuple[str, np.ndarray, np.ndarray]] = []
         self._box_walls: list[tuple[np.ndarray, np.ndarray]] = []
@@ -405,6 +415,7 @@ class SceneBuilder:
             pressure_probes={k: _pad3(v[None])[0] for k, v in self.pressure_probes.items()},
             elevation_probes=dict(self.elevation_probes), extent_probes=dict(self.extent_probes),
             components=list(self.components), width=self.width, name=self.name, params=dict(self.params),
+            wall_pressure_floor=self.wall_pressure_floor,
         )
         return scene
 

@@ -73,6 +73,8 @@ class Model:
         prm.delta = scene.delta
         prm.alpha_av = scene.alpha_av
         prm.gravity = wp.vec3(*scene.gravity.astype(np.float32))
+        floor = getattr(scene, "wall_pressure_floor", None)
+        prm.wall_pressure_floor = -3.0e38 if floor is None else float(floor)
         self.params = prm
         """Constants of the fluid passes (:class:`warpsph.kernels.params.FluidParams`)."""
         lo, hi = scene.domain

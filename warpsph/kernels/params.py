@@ -35,6 +35,8 @@ class FluidParams:
     """Monaghan artificial viscosity coefficient (0 switches it off)."""
     gravity: wp.vec3
     """Gravitational acceleration (m/s^2)."""
+    wall_pressure_floor: float
+    """Smallest pressure a wall particle takes from the Adami extrapolation (Pa); -3e38: none."""
 
 
 @wp.func

@@ -67,7 +67,8 @@ def set_wall_state(w: int, k: int, sw: float, sp: float, srr: wp.vec3, sv: wp.ve
     pw = float(0.0)
     v_mirror = vw
     if sw > 0.0:
-        pw = (sp + wp.dot(prm.gravity - accel[w], srr)) / sw
+        # the floor (off unless a scene sets it) keeps walls from pulling splashes into lids
+        pw = wp.max((sp + wp.dot(prm.gravity - accel[w], srr)) / sw, prm.wall_pressure_floor)
         v_mirror = 2.0 * vw - sv / sw
     p[w] = pw
     rho[w] = density_from_pressure(pw, prm)

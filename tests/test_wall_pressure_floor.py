@@ -1,0 +1,21 @@
+"""Resonant sloshing: jets that reach the lid must not be drawn into it.
+
+Under a lid the Adami extrapolation p_f + rho (g - a_w) . r turns negative beside a splash, and a
+negative wall pressure pulls the splash into the wall, where it stays trapped and compressed
+(docs/validation/sloshing.md). With ``wall_pressure_floor=0`` the walls only push.
+"""
+
+import numpy as np
+import pytest
+
+import warpsph as ws
+
+
+@pytest.mark.parametrize("floor", [0.0])
+def test_resonant_sloshing_keeps_particles_out_of_the_lid(floor):
+    scene = ws.scenes.sloshing_tank(4.0, dx=0.004, wall_pressure_floor=floor)
+    period = 2 * np.pi / 4.0
+    res = ws.run(scene, t_end=2 * period, output_dt=period / 40, health="count")
+    failures = (res.stats.get("health") or {}).get("failures", {})
+    assert failures.get("crossed_wall", 0) == 0, failures
+    assert np.nanmax(res.series["max_density_error"]) < 0.10
