@@ -251,8 +251,14 @@ def run(
             return row
 
         frame_writers = list(writers or []) + ([usd_writer] if usd_writer else [])
-        for w in frame_writers:
-            w.open(scene, solver)
+        try:
+            for w in frame_writers:
+                w.open(scene, solver)
+        except BaseException:
+            # a writer that cannot open must not leave the CSV (or the writers opened before it) open
+            if writer:
+                writer.close()
+            raise
 
         def write_frames(due):
             frame = Frame(solver, state_a, rows[-1] if rows else {})
