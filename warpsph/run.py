@@ -251,13 +251,17 @@ def run(
             return row
 
         frame_writers = list(writers or []) + ([usd_writer] if usd_writer else [])
+        opened = []
         try:
             for w in frame_writers:
                 w.open(scene, solver)
+                opened.append(w)
         except BaseException:
-            # a writer that cannot open must not leave the CSV (or the writers opened before it) open
+            # a writer that cannot open must not leave the CSV, or the writers opened before it, open
             if writer:
                 writer.close()
+            for w in opened:
+                w.close()
             raise
 
         def write_frames(due):
