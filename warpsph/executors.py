@@ -409,6 +409,26 @@ def run_sweep(executor, fn: Callable, tasks, *, device: str, on_result: Callable
     return report
 
 
+def run_futures(executor, fn: Callable, tasks: list, keys: list, *, on_result: Callable,
+                stop: Callable | None = None) -> list:
+    """Run ``fn(task)`` for each task on a ``concurrent.futures.Executor`` (results in completion
+    order to ``on_result``); once ``stop()`` turns true the runs not yet started are cancelled.
+    Returns the keys of the cancelled tasks."""
+    from concurrent.futures import as_completed
+
+    futures = {executor.submit(fn, task): key for task, key in zip(tasks, keys)}
+    cancelled = []
+    for fut in as_completed(futures):
+        if fut.cancelled():
+            cancelled.append(futures[fut])
+            continue
+        on_result(fut.result())
+        if stop is not None and stop():
+            for f in futures:
+                f.cancel()
+    return cancelled
+
+
 def _brief(task: dict) -> str:
     keys = [k for k in ("omega", "case", "H") if k in task]
     return ", ".join(f"{k} = {task[k]:g}" for k in keys) or repr(task)[:80]

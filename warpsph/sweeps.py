@@ -310,17 +310,9 @@ def sloshing(omegas, dx: float = 0.002, device: str = "cpu", *, periods: float =
             skipped.extend(t["omega"] for t in report.not_run)
             failures.extend(report.failures)
         else:
-            from concurrent.futures import as_completed
-
-            futures = {executor.submit(_run_job, job_args(omegas[k])): float(omegas[k]) for k in order}
-            for fut in as_completed(futures):
-                if fut.cancelled():
-                    skipped.append(futures[fut])
-                    continue
-                done(fut.result())
-                if out_of_time():
-                    for f in futures:
-                        f.cancel()
+            skipped.extend(_executors.run_futures(executor, _run_job, [job_args(omegas[k]) for k in order],
+                                                  [float(omegas[k]) for k in order], on_result=done,
+                                                  stop=out_of_time))
     finally:
         if out:
             out.close()

@@ -17,7 +17,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .executors import is_warpsph_executor, run_sweep
+from .executors import is_warpsph_executor, run_futures, run_sweep
 
 COLUMNS = ["case", "H", "max_roll_deg", "capsized_at", "final_roll_deg", "max_heave", "max_sway", "fluid_particles",
            "wall_particles", "steps", "wall_seconds", "steps_per_second", "device", "dx", "t_end"]
@@ -205,17 +205,8 @@ def ballast(cases=(1, 2, 3), Hs=(0.25, 0.375, 0.5, 0.625), dx: float | None = No
             skipped.extend((t["case"], t["H"]) for t in report.not_run)
             failures.extend(report.failures)
         else:
-            from concurrent.futures import as_completed
-
-            futures = {executor.submit(_run_job, job(c, h)): (c, h) for c, h in pairs}
-            for fut in as_completed(futures):
-                if fut.cancelled():
-                    skipped.append(futures[fut])
-                    continue
-                done(fut.result())
-                if out_of_time():
-                    for f in futures:
-                        f.cancel()
+            skipped.extend(run_futures(executor, _run_job, [job(c, h) for c, h in pairs], list(pairs), on_result=done,
+                                       stop=out_of_time))
     finally:
         if out:
             out.close()
