@@ -173,9 +173,21 @@ class RigidBodies(Component):
         """Fluid load (F_x, F_y in N/m, moment about G in N m/m) at the last evaluation, shape (bodies,)."""
         self.capsize_time = wp.array(np.full(nb, -1.0), dtype=wp.float64, device=d)
         """First time |roll| > pi/2 (s), -1 until then, shape (bodies,)."""
+        owner = np.full(max(m.n_wall, 1), -1, dtype=np.int32)
+        for k, b in enumerate(bodies):
+            g = groups[b["name"]]
+            owner[g.start:g.start + g.count] = k
+        self.owner = wp.array(owner, dtype=wp.int32, device=d)
+        """Body index of every wall particle (-1 for walls of no body), shape (n_wall,)."""
+        # contact between solids: as stiff as the water (rho0 c0^2 per particle spacing of face)
+        # and damped with the water's acoustic impedance rho0 c0
+        face = sc.dx ** (sc.dim - 1)
+        self.contact_reach = float(sc.dx)
+        self.contact_stiffness = float(sc.rho0 * sc.c0 ** 2 * face / sc.dx)
+        self.contact_damping = float(sc.rho0 * sc.c0 * face)
         self.gravity_y = float(sc.gravity[1])
         self.primary = next((k for k, b in enumerate(bodies) if b.get("primary")), None)
-        self.passes = ["rigid_bodies(" + ", ".join(self.names) + ")"]
+        self.passes = ["rigid_bodies(" + ", ".join(self.names) + ")", "wall_contact"]
 
     def init_state(self, state):
         d = self.solver.model.device
@@ -202,6 +214,9 @@ class RigidBodies(Component):
 
     def after_forces(self, state):
         s = self.solver
+        self._launch(rigid_kernels.add_wall_contact, self.n_particles,
+                     [s.grid.id, state.x, s.v_eval, s.model.kind, s.model.n_fluid, self.wall_index, self.body_of,
+                      self.owner, self.contact_reach, self.contact_stiffness, self.contact_damping, s.wall_force])
         self._launch(rigid_kernels.sum_body_loads, self.n_bodies * self.max_chunks,
                      [s.wall_force, state.x, s.model.n_fluid, self.wall_index, self.body_start, self.body_count,
                       state.body_q, LOAD_CHUNK, self.max_chunks, self.partial])

@@ -148,3 +148,50 @@ def kick_bodies(
     qd[b] = qd[b] + (wp.float64(0.5) * clock[DT]) * qdd[b]
     if capsize_time[b] < wp.float64(0.0) and wp.abs(q[b][2]) > wp.float64(0.5 * wp.pi):
         capsize_time[b] = clock[0]
+
+
+@wp.kernel
+def add_wall_contact(
+    grid: wp.uint64,
+    x: wp.array(dtype=wp.vec3),
+    v: wp.array(dtype=wp.vec3),
+    kind: wp.array(dtype=wp.int32),
+    n_fluid: int,
+    wall_index: wp.array(dtype=wp.int32),
+    body_of: wp.array(dtype=wp.int32),
+    owner: wp.array(dtype=wp.int32),
+    reach: float,
+    stiffness: float,
+    damping: float,
+    force: wp.array(dtype=wp.vec3),
+):
+    """Contact of body particle tid with the wall particles of other groups (floors, other bodies).
+
+    Wall particles of two solids sit ``reach`` = dx apart when their faces touch; closer than that
+    a body particle is pushed back by stiffness (reach - d) minus damping times the approach speed
+    (never pulled), added to its entry of ``force`` before the body's loads are summed. Without it
+    a hull rolling onto the floor of a shallow flume passes through it.
+    """
+    p = wp.tid()
+    w = wall_index[p]
+    i = n_fluid + w
+    xi = x[i]
+    vi = v[i]
+    me = body_of[p]
+    f = wp.vec3(0.0)
+    query = wp.hash_grid_query(grid, xi, reach)
+    j = int(0)
+    while wp.hash_grid_query_next(query, j):
+        if kind[j] == 0:
+            continue
+        if owner[j - n_fluid] == me:
+            continue
+        r = xi - x[j]
+        d = wp.length(r)
+        if d >= reach or d < 1.0e-12:
+            continue
+        n = r / d
+        push = stiffness * (reach - d) - damping * wp.dot(vi - v[j], n)
+        if push > 0.0:
+            f += push * n
+    force[w] = force[w] + f
