@@ -27,7 +27,6 @@ from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
 
-import warpsph as ws
 from warpsph import sweeps
 
 

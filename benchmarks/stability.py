@@ -227,7 +227,7 @@ def cases(prof):
                         run=dict(output_dt=period / 40)))
     out.append(dict(group="sloshing", name="sloshing at 10 rad/s, 6 deg", t_end=n * period,
                     scene=lambda: ws.scenes.sloshing_tank(10.0, dx=dx), run=dict(output_dt=period / 40)))
-    out.append(dict(group="sloshing", name=f"sloshing at omega_1, 20 deg", t_end=n * period,
+    out.append(dict(group="sloshing", name="sloshing at omega_1, 20 deg", t_end=n * period,
                     scene=lambda: ws.scenes.sloshing_tank(w1, dx=dx, amplitude=math.radians(20.0)),
                     run=dict(output_dt=period / 40)))
     # the reference c0 = 30 m/s, and twice that: the capsizing hull slaps the water at about 4 m/s

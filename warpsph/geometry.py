@@ -19,6 +19,18 @@ from __future__ import annotations
 import numpy as np
 
 
+def grid_dims(lo, hi, cell: float, dim: int, *, max_cells: int = 64_000_000) -> tuple[int, int, int]:
+    """Hash-grid dimensions covering the box lo-hi with cells of width ``cell`` (one cell along
+    unused axes), halved until at most ``max_cells`` buckets: beyond that cells share buckets,
+    which costs time, never correctness."""
+    lo = np.asarray(lo, float)
+    hi = np.asarray(hi, float)
+    dims = [max(1, int(np.ceil((hi[a] - lo[a]) / cell)) + 2) if a < dim else 1 for a in range(3)]
+    while dims[0] * dims[1] * dims[2] > max_cells:
+        dims = [max(1, d // 2) if d > 1 else 1 for d in dims]
+    return tuple(dims)
+
+
 def _axis_cells(lo: float, hi: float, dx: float) -> tuple[np.ndarray, float]:
     length = hi - lo
     n = max(1, int(round(length / dx)))

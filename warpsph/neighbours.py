@@ -2,19 +2,12 @@
 
 from __future__ import annotations
 
-import math
 
 import numpy as np
 import warp as wp
 
+from .geometry import grid_dims
 from .kernels import neighbours as nb
-
-
-def grid_dims(lo, hi, cell: float, dim: int) -> tuple[int, int, int]:
-    """Hash-grid dimensions that cover the box lo-hi with cells of width ``cell`` (one cell in unused axes)."""
-    lo = np.asarray(lo, float)
-    hi = np.asarray(hi, float)
-    return tuple(max(1, int(math.ceil((hi[a] - lo[a]) / cell)) + 2) if a < dim else 1 for a in range(3))
 
 
 def neighbour_lists(points, radius: float, *, device: str = "cpu") -> list[np.ndarray]:

@@ -21,7 +21,6 @@ One step (kick-drift-kick, one force evaluation)::
 from __future__ import annotations
 
 import importlib
-import math
 import os
 
 import numpy as np
@@ -32,6 +31,7 @@ from .kernels import integrate
 from .kernels import walls as wall_kernels
 from .kernels.params import LINEAR_EOS, TAIT_EOS, FluidParams
 from .kernels import normalisation
+from .geometry import grid_dims
 from .scene import Scene
 
 
@@ -85,11 +85,7 @@ class Model:
         if not (0.2 <= cell_factor <= 2.0):
             raise ValueError(f"cell_factor={cell_factor} must lie in 0.2..2 (hash-grid cell / kernel support)")
         cell = 2.0 * scene.h * cell_factor
-        dims = [max(1, int(math.ceil((hi[a] - lo[a]) / cell)) + 2) if a < scene.dim else 1 for a in range(3)]
-        # cap the number of buckets; beyond it cells share buckets, which costs time, never correctness
-        while dims[0] * dims[1] * dims[2] > 64_000_000:
-            dims = [max(1, d // 2) if d > 1 else 1 for d in dims]
-        self.grid_dims = tuple(dims)
+        self.grid_dims = grid_dims(lo, hi, cell, scene.dim)
         self.cell = cell
 
 
