@@ -50,6 +50,8 @@ def main(argv=None):
     p.add_argument("--periods", type=float, default=5.0)
     p.add_argument("--workers", type=int, default=1,
                    help="sweep runs at a time, one process each (1: clean per-run wall times)")
+    p.add_argument("--batch", type=int, default=0,
+                   help="sweep frequencies batched this many to a launch (warpsph.batch; 0: one run at a time)")
     p.add_argument("--budget-s", type=float, default=290.0, help="wall-time budget of the whole script (s)")
     p.add_argument("--skip", default="", help="comma list of stages to leave out: timing,convergence,sweep")
     a = p.parse_args(argv)
@@ -109,7 +111,8 @@ def main(argv=None):
                 sw = sweeps.sloshing(np.array(first + rest), a.dx, a.device, periods=a.periods,
                                      csv=os.path.join(a.out, "sweep.csv"),
                                      series_dir=os.path.join(series_dir, "sweep"), executor=executor,
-                                     time_budget=left, echo=lambda row: _print_row("sweep ", row))
+                                     time_budget=left, batch=a.batch or False,
+                                     echo=lambda row: _print_row("sweep ", row))
             finally:
                 if executor:
                     executor.shutdown(wait=True, cancel_futures=True)
@@ -118,7 +121,7 @@ def main(argv=None):
                 runs.setdefault((r.row["omega"], a.dx), r)
             figs = sw.plot(a.out, prefix="sweep", fit_omegas=[1.0, 8.0]) if sw.runs else []
             print(json.dumps({"sweep_runs": len(sw.runs), "sweep_skipped": sw.skipped, "sweep_wall_seconds": sweep_wall,
-                              "workers": a.workers, "natural_omega": sw.natural_omega, "figures": figs}), flush=True)
+                              "workers": a.workers, "batch": a.batch, "natural_omega": sw.natural_omega, "figures": figs}), flush=True)
 
     # the convergence table, from the runs above
     rows = [runs[(w, dx)].row for w in conv_w for dx in conv_dx if (w, dx) in runs]

@@ -39,3 +39,36 @@ def test_batched_sloshing_sweep_matches_the_sequential_sweep():
         # fits differ by the scheme's own error, not more
         assert rb.row["amplitude_1"] == pytest.approx(rs.row["amplitude_1"], rel=0.05)
         assert rb.row["phase_lag_1"] == pytest.approx(rs.row["phase_lag_1"], abs=0.05)
+
+
+def test_damping_zone_moves_with_its_member():
+    # a damping zone's x range is plain numbers: the batch must shift it with its scene, or every
+    # member but the first would damp the wrong strip
+    from warpsph.batch import combine
+    from warpsph.damping import damping_zone
+    scenes = []
+    for _ in range(2):
+        b = ws.SceneBuilder(dim=2, dx=0.02, c0=10.0)
+        b.add_fluid_box((0.0, 0.0), (0.4, 0.1))
+        b.add_walls(box=((0.0, 0.0), (0.4, 0.2)), name="tank")
+        b.add_component(damping_zone(0.3, 0.4, name="beach"))
+        scenes.append(b.build())
+    both = combine(scenes)
+    zones = [c.kwargs for c in both.components if c.factory == "DampingZone"]
+    s0, s1 = both.params["batch"]["offsets"]
+    assert s1 - s0 > 0.4
+    for z, shift in zip(zones, (s0, s1)):
+        assert z["x0"] == pytest.approx(0.3 + shift) and z["x1"] == pytest.approx(0.4 + shift)
+    assert zones[1]["name"] == "s1/beach"
+
+
+def test_batch_refuses_rigid_bodies():
+    b = ws.SceneBuilder(dim=2, dx=0.02, c0=10.0)
+    b.add_fluid_box((0.0, 0.0), (0.6, 0.2))
+    b.add_walls(box=((0.0, 0.0), (0.6, 0.4)), name="tank")
+    b.add_rigid_body(name="box", polylines=[[(0.2, 0.15), (0.4, 0.15), (0.4, 0.3), (0.2, 0.3), (0.2, 0.15)]],
+                     thickness=0.04, mass=10.0, inertia=0.1, cog=(0.3, 0.22))
+    sc = b.build()
+    from warpsph.batch import combine
+    with pytest.raises(NotImplementedError, match="rigid bodies"):
+        combine([sc, sc])

@@ -35,6 +35,11 @@ def prefix(k: int) -> str:
 
 
 def _relocate_spec(spec: ComponentSpec, pre: str, shift: np.ndarray, dim: int) -> ComponentSpec:
+    # a component that knows its own positions (a damping zone's x range, a body's G) moves itself:
+    # the generic rules below would pass its plain numbers through unshifted
+    relocate = _component_relocator(spec)
+    if relocate is not None:
+        return ComponentSpec(spec.module, spec.factory, relocate(dict(spec.kwargs), pre, shift))
     kw = {}
     for key, val in spec.kwargs.items():
         if key in _GROUP_KEYS or key in _NAME_KEYS:
@@ -46,12 +51,9 @@ def _relocate_spec(spec: ComponentSpec, pre: str, shift: np.ndarray, dim: int) -
         elif isinstance(val, _PLAIN) or (isinstance(val, (tuple, list)) and all(isinstance(v, _PLAIN) for v in val)):
             kw[key] = val
         else:
-            relocate = _component_relocator(spec)
-            if relocate is None:
-                raise NotImplementedError(
-                    f"component {spec.module}.{spec.factory} has argument {key!r} that warpsph.batch cannot "
-                    "move into a batch; give the component a classmethod relocate(kwargs, prefix, shift)")
-            return ComponentSpec(spec.module, spec.factory, relocate(dict(spec.kwargs), pre, shift))
+            raise NotImplementedError(
+                f"component {spec.module}.{spec.factory} has argument {key!r} that warpsph.batch cannot "
+                "move into a batch; give the component a classmethod relocate(kwargs, prefix, shift)")
     return ComponentSpec(spec.module, spec.factory, kw)
 
 

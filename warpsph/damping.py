@@ -44,6 +44,12 @@ class DampingZone(Component):
         self.x0, self.x1, self.beta_max, self.name = x0, x1, beta_max, name
         self.passes = [f"damping_zone({name}: {x0:g}..{x1:g} m)"]
 
+    @classmethod
+    def relocate(cls, kwargs: dict, prefix: str, shift):
+        """The spec's keywords for a copy of the scene moved by ``shift`` (m) into a batch."""
+        return dict(kwargs, x0=kwargs["x0"] + float(shift[0]), x1=kwargs["x1"] + float(shift[0]),
+                    name=prefix + kwargs["name"])
+
     def end_step(self, state):
         s = self.solver
         if s.model.n_fluid:

@@ -120,6 +120,12 @@ class RigidBodies(Component):
 
     needs_wall_forces = True
 
+    @classmethod
+    def relocate(cls, kwargs: dict, prefix: str, shift):
+        """Refuses: a batch would hold one RigidBodies per member, and a State has one body slot."""
+        raise NotImplementedError("warpsph.batch cannot combine scenes with rigid bodies yet (one body state "
+                                  "per solver): run them one by one, or several processes with an executor")
+
     def __init__(self, solver, *, bodies: list[dict]):
         super().__init__(solver)
         m = solver.model

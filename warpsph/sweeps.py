@@ -296,6 +296,10 @@ def sloshing(omegas, dx: float = 0.002, device: str = "cpu", *, periods: float =
                     continue
                 kw = {k: v for k, v in job_args(group[0]).items() if k not in ("omega", "series_csv")}
                 for run in run_sloshing_batch(group, **kw):
+                    if series_dir:  # a batch streams one CSV for all members: keep each member's own
+                        np.savetxt(os.path.join(series_dir, f"omega_{run.row['omega']:g}.csv"),
+                                   np.column_stack([run.times, run.roll, run.moment]), delimiter=",",
+                                   header="t,roll,moment", comments="", fmt="%.9g")
                     done(run)
         elif executor is None:
             for k in order:

@@ -26,7 +26,7 @@ def natural_frequency(length: float, depth: float, *, mode: int = 1, gravity: fl
 def sloshing_tank(omega: float, dx: float = 0.002, *, amplitude: float = math.radians(6.0),
                   length: float = 0.64, height: float = 0.14, width: float = 0.252, fill: float = 0.03,
                   axis_below: float = 0.10, ramp_time: float = 0.0, wave_speed_factor: float = 2.0,
-                  **physics) -> Scene:
+                  wall_pressure_floor: float | None = 0.0, **physics) -> Scene:
     """A tank ``length`` x ``height`` (m) holding water ``fill`` deep, rolling as
     theta = ``amplitude`` sin(``omega`` t) (rad, rad/s) about an axis ``axis_below`` (m) below the
     middle of its bottom. Gravity stays vertical in the lab frame.
@@ -47,6 +47,12 @@ def sloshing_tank(omega: float, dx: float = 0.002, *, amplitude: float = math.ra
     fastest a bore of the sloshing water runs), and c0 = c0_factor (10) * v_max.
     ``physics`` goes to :class:`warpsph.SceneBuilder` (delta, alpha, mu, eos, boundary, h_factor,
     kernel, c0, c0_factor...); the paper's plain scheme is ``delta=0, alpha=0``.
+
+    ``wall_pressure_floor`` (Pa, default 0): the smallest pressure a wall particle takes from the
+    Adami extrapolation. Under the lid the extrapolation p_f + rho (g - a_w) . r_wf falls below the
+    fluid's pressure (r_wf points up, against g), so beside a splash at near-zero pressure the lid
+    turns negative and pulls the splash into its wall layers; floored at 0 the walls only push
+    (docs/validation/sloshing.md). ``None``: the plain extrapolation.
     """
     for name, val in (("omega", omega), ("amplitude", amplitude), ("ramp_time", ramp_time),
                       ("axis_below", axis_below), ("wave_speed_factor", wave_speed_factor)):
@@ -73,7 +79,7 @@ def sloshing_tank(omega: float, dx: float = 0.002, *, amplitude: float = math.ra
     r_max = max(math.hypot(0.5 * length, axis_below + height), math.hypot(0.5 * length, axis_below))
     if physics.get("c0") is None and physics.get("v_max") is None:
         physics["v_max"] = abs(omega * amplitude) * r_max + wave_speed_factor * math.sqrt(g * fill)
-    b = SceneBuilder(dim=2, dx=dx, **physics)
+    b = SceneBuilder(dim=2, dx=dx, wall_pressure_floor=wall_pressure_floor, **physics)
     b.add_fluid_box((0.0, 0.0), (length, fill))
     b.add_walls(box=((0.0, 0.0), (length, height)), name="tank")
     b.add_component(prescribed_rotation("tank", pivot=pivot, amplitude=amplitude, omega=omega,
@@ -85,7 +91,8 @@ def sloshing_tank(omega: float, dx: float = 0.002, *, amplitude: float = math.ra
     b.params = {"omega": float(omega), "amplitude": float(amplitude), "period": 2.0 * math.pi / omega,
                 "length": float(length), "height": float(height), "width": float(width), "fill": float(fill),
                 "axis_below": float(axis_below), "pivot": np.array(pivot), "ramp_time": float(ramp_time),
-                "dx": float(dx), "natural_omega": natural_frequency(length, fill, gravity=g), "gravity": g}
+                "dx": float(dx), "natural_omega": natural_frequency(length, fill, gravity=g), "gravity": g,
+                "wall_pressure_floor": wall_pressure_floor}
     scene = b.build()
     # the domain box (hash grid, lost-particle check) must hold the tank over its whole roll, not
     # only at theta = 0: the walls' bounds over angles up to the amplitude, on both sides
