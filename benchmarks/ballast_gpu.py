@@ -6,7 +6,15 @@
 Writes under --out: ballast_table.csv (and .md), ballast_fig10.png, ballast_fig11.png, runs/ (series
 CSV and stats JSON of every run), flume.json and flume.png (wave height 2 to 3 m from the flap
 against linear wave-maker theory), probe.json (steps/s measured before the study, the time
-estimate). Runs share the GPU in --jobs processes; --time-budget stops starting new runs.
+estimate). The study runs one run at a time by default (--jobs 1: four runs sharing one GPU gave
+the same total steps/s as one alone); --time-budget stops starting new runs.
+
+    python benchmarks/ballast_gpu.py --device cuda:0 --heel-check --out DIR   # calm-water check alone
+
+--heel-check: case --heel-case (1) at H = --heel-H (0.625 m), calm water (flap fixed), started heeled
+by each of --heels degrees (2), for --heel-t-end s (4), one run at a time: heel_check.json (the
+fitted growth rate of abs(roll), the t = 0 fluid moment against the hydrostatic one, lambda =
+sqrt(Delta g abs(GM) / I) with and without added inertia) and heel_check/heel<D>deg.csv (series).
 """
 
 from __future__ import annotations
@@ -75,7 +83,8 @@ def main(argv=None):
     p.add_argument("--t-end", type=float, default=10.0)
     p.add_argument("--cases", default="1,2,3")
     p.add_argument("--Hs", default="0.25,0.375,0.5,0.625")
-    p.add_argument("--jobs", type=int, default=None, help="concurrent runs (default 4 on CUDA, 1 on the CPU)")
+    p.add_argument("--jobs", type=int, default=1,
+                   help="concurrent runs of the study (default 1: sharing the GPU gave no throughput)")
     p.add_argument("--flume-t-end", type=float, default=8.0, help="flume run length in s (0: no flume run)")
     p.add_argument("--snapshot-dt", type=float, default=1.0)
     p.add_argument("--time-budget", type=float, default=480.0, help="start no run after this many seconds")
@@ -85,7 +94,40 @@ def main(argv=None):
     p.add_argument("--flume-only", action="store_true", help="only the flume run, into flume.json and flume.png")
     p.add_argument("--flume-length", type=float, default=None, help="flume length in m (default the reference 9)")
     p.add_argument("--flume-damping-length", type=float, default=None, help="damping zone length in m (default 2.5)")
+    p.add_argument("--heel-check", action="store_true",
+                   help="only the calm-water heel check (case --heel-case, H --heel-H, heels --heels), into heel_check.json")
+    p.add_argument("--heels", default="2", help="initial heels in degrees, comma-separated (default 2)")
+    p.add_argument("--heel-case", type=int, default=1, choices=[1, 2, 3])
+    p.add_argument("--heel-H", type=float, default=0.625, help="height of G above the keel in m (default 0.625)")
+    p.add_argument("--heel-t-end", type=float, default=4.0, help="length of each heel-check run in s (default 4)")
     a = p.parse_args(argv)
+    if a.heel_check:
+        from warpsph.sweeps_ballast import heel_check
+
+        os.makedirs(a.out, exist_ok=True)
+        heels = [math.radians(float(d)) for d in a.heels.split(",")]
+        keys = ("heel_deg", "moment0", "hydrostatic_moment0", "t_2x", "t_2x_predicted", "t_2x_predicted_added",
+                "max_abs_roll_deg", "t_ground", "wall_seconds")
+        rows = heel_check(a.heel_case, a.heel_H, heels, a.dx, a.device, t_end=a.heel_t_end,
+                          series_dir=os.path.join(a.out, "heel_check"),
+                          echo=lambda r: print(json.dumps({k: r.get(k) for k in keys} | {"fit": r["fit"]},
+                                                          default=float), flush=True))
+        with open(os.path.join(a.out, "heel_check.json"), "w") as f:
+            json.dump(rows, f, indent=2, default=float)
+        print("| heel (deg) | M(t=0) (N m) | hydrostatic (N m) | fitted rate (1/s) | window (s) | abs(roll) (deg) "
+              "| lambda, lambda with added I (1/s) | t 2x heel (s) | predicted (s) | grounded (s) |")
+        print("|---|---|---|---|---|---|---|---|---|---|")
+        for r in rows:
+            f = r["fit"]
+            fit = ("-", "-", "-") if f is None else (f"{f['rate']:.2f}", f"{f['t0']:.2f} to {f['t1']:.2f}",
+                                                     f"{math.degrees(f['roll0']):.2f} to {math.degrees(f['roll1']):.1f}")
+            t2, tg = r.get("t_2x"), r["t_ground"]
+            pred = (f"{r['t_2x_predicted']:.2f}, {r['t_2x_predicted_added']:.2f}"
+                    if r.get("t_2x_predicted") else "-")
+            print(f"| {r['heel_deg']:g} | {r['moment0']:.2f} | {r['hydrostatic_moment0']:.2f} | {fit[0]} | {fit[1]} | "
+                  f"{fit[2]} | {r['lambda']:.2f}, {r['lambda_added']:.2f} | {'-' if t2 is None else f'{t2:.2f}'} | "
+                  f"{pred} | {'-' if tg is None else f'{tg:.2f}'} |")
+        return 0
     flume_params = {k: v for k, v in (("length", a.flume_length), ("damping_length", a.flume_damping_length))
                     if v is not None}
     flume_kw = dict(dx=a.dx, device=a.device, t_end=a.flume_t_end,
@@ -116,7 +158,7 @@ def main(argv=None):
     os.makedirs(os.path.join(a.out, "runs"), exist_ok=True)
     cases = [int(c) for c in a.cases.split(",")]
     Hs = [float(h) for h in a.Hs.split(",")]
-    jobs = a.jobs or (4 if a.device.startswith("cuda") else 1)
+    jobs = a.jobs
     start = time.perf_counter()
 
     # a short run first: compiles every kernel into the cache the workers share, and measures speed

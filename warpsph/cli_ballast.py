@@ -19,12 +19,22 @@ def _scene_kwargs(a) -> dict:
         params["flap"] = {"ramp_time": a.flap_ramp}
     if params:
         kw["params"] = params
+    if not abs(a.heel_deg) < 90.0:
+        raise SystemExit(f"--heel-deg {a.heel_deg} must lie strictly between -90 and 90 (degrees)")
+    kw["heel"] = math.radians(a.heel_deg)
+    kw["flap"] = not a.no_flap
+    kw["wall_pressure_floor"] = None if a.wall_pressure_floor.lower() == "none" else float(a.wall_pressure_floor)
     return kw
 
 
 def _ship_args(p):
     g = p.add_argument_group("ship (defaults: assets/ballast_ship.json)")
     g.add_argument("--flap-ramp", type=float, default=None, help="ramp time of the flap in s (reference 1 s; 0: abrupt)")
+    g.add_argument("--heel-deg", type=float, default=0.0,
+                   help="initial heel of the hull about G in degrees, CCW positive like the roll series (default 0)")
+    g.add_argument("--no-flap", action="store_true", help="calm water: the flap stays a fixed wall")
+    g.add_argument("--wall-pressure-floor", default="0", metavar="PA",
+                   help="smallest Adami wall pressure in Pa (default 0: walls only push); 'none': plain extrapolation")
 
 
 @command("ballast", "ship carrying ballast water in waves (paper 3.2): roll, heave, sway, capsize time")
@@ -49,7 +59,9 @@ def cmd_ballast(argv):
         kw["output_dt"] = 0.02
     res = ws.run(scene, t_end=a.t_end, **kw)
     roll = res.series["roll"]
-    summary(res, {"case": a.case, "H": a.H, "max_abs_roll_deg": float(np.degrees(np.max(np.abs(roll)))),
+    summary(res, {"case": a.case, "H": a.H, "heel_deg": a.heel_deg, "flap": not a.no_flap,
+                  "hydrostatic_moment0": scene.params["hydrostatic_moment0"],
+                  "moment0": float(res.series["hull.moment"][0]), "max_abs_roll_deg": float(np.degrees(np.max(np.abs(roll)))),
                   "final_roll_deg": float(np.degrees(roll[-1])), "capsized_at": res.capsized_at,
                   "GM": scene.params["hydrostatics"]["GM"], "GM_solid": scene.params["hydrostatics"]["GM_solid"]})
 

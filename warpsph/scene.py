@@ -219,16 +219,36 @@ class SceneBuilder:
         self.width = 1.0
 
     # -- fluid ---------------------------------------------------------------------------------
-    def add_fluid_box(self, lo, hi, *, surface: float | None = None):
+    def add_fluid_box(self, lo, hi, *, surface: float | None = None, where=None, rotation=None):
         """Fill the box ``lo``-``hi`` with fluid at rest, in hydrostatic balance.
 
         ``surface`` is the height (m) of the free surface above this block, by default its top.
+        ``rotation=(centre, angle)`` (2D): the lattice is turned by ``angle`` (rad, CCW) about
+        ``centre`` (x, y), e.g. to fill a tank of a heeled hull. ``where``: optional function of the
+        lattice positions (n, dim) (after the rotation) returning a bool mask (n,) of the particles to
+        keep (for solids that do not follow the lattice, e.g. the sea round a heeled hull).
         """
         lo = _vec(lo, self.dim, "lo")
         hi = _vec(hi, self.dim, "hi")
         if np.any(hi - lo < self.dx):
             raise ValueError(f"fluid box lo={lo.tolist()} hi={hi.tolist()} must be at least dx={self.dx} on every side")
         pts, vol = geometry.fluid_box(lo, hi, self.dx)
+        if rotation is not None:
+            if self.dim != 2:
+                raise ValueError("rotation=(centre, angle) of a fluid box is 2D only")
+            centre, angle = _vec(rotation[0], 2, "rotation centre"), float(rotation[1])
+            if not math.isfinite(angle):
+                raise ValueError(f"rotation angle={angle!r} must be finite (rad)")
+            c, s = math.cos(angle), math.sin(angle)
+            d = pts - centre
+            pts = centre + np.stack([c * d[:, 0] - s * d[:, 1], s * d[:, 0] + c * d[:, 1]], axis=1)
+        if where is not None:
+            keep = np.asarray(where(pts), dtype=bool)
+            if keep.shape != (len(pts),):
+                raise ValueError(f"where() returned a mask of shape {keep.shape}, expected ({len(pts)},)")
+            if not keep.any():
+                raise ValueError(f"where() kept no particle of the fluid box lo={lo.tolist()} hi={hi.tolist()}")
+            pts, vol = pts[keep], vol[keep]
         self._fluid.append((pts, vol, hi[1] if surface is None else float(surface)))
         return self
 

@@ -159,3 +159,69 @@ def capsize_time(times, roll, limit: float = 0.5 * math.pi) -> float | None:
     if k == 0:
         return float(t[0])
     return float(t[k - 1] + (limit - r[k - 1]) / (r[k] - r[k - 1]) * (t[k] - t[k - 1]))
+
+
+# -- roll records: instability growth and natural period ---------------------------------------------
+def added_roll_inertia(h: Hydrostatics, rho0: float = 1000.0) -> float:
+    """Estimate of the roll added inertia about G (kg m^2 per metre): the roll about G sways the
+    immersed section on the lever KG - T/2, with the sway added mass of a plate of the draft's depth,
+    rho pi T^2 / 2 (docs/validation/ballast.md)."""
+    return rho0 * math.pi * h.draft ** 2 / 2.0 * (h.KG - 0.5 * h.draft) ** 2
+
+
+def instability_rate(h: Hydrostatics, inertia: float, g: float = 9.81) -> float:
+    """Growth rate lambda = sqrt(Delta g abs(GM) / I) (1/s) of the roll of an upright hull with GM < 0
+    (roll ~ exp(lambda t) near upright); 0 for GM >= 0. ``inertia`` about G (kg m^2 per metre)."""
+    if not inertia > 0:
+        raise ValueError(f"inertia={inertia!r} must be a positive moment of inertia (kg m^2 per metre)")
+    return math.sqrt(h.mass * g * -h.GM / inertia) if h.GM < 0 else 0.0
+
+
+def roll_period(h: Hydrostatics, inertia: float, g: float = 9.81) -> float:
+    """Small-angle natural roll period 2 pi sqrt(I / (Delta g GM)) (s); inf for GM <= 0."""
+    if not inertia > 0:
+        raise ValueError(f"inertia={inertia!r} must be a positive moment of inertia (kg m^2 per metre)")
+    return 2.0 * math.pi * math.sqrt(inertia / (h.mass * g * h.GM)) if h.GM > 0 else math.inf
+
+
+def fit_growth_rate(times, roll, *, lo: float, hi: float, t_min: float = 0.0) -> dict | None:
+    """Exponential growth rate (1/s) of abs(roll): least-squares slope of ln abs(roll) against t over
+    the window from the last time after ``t_min`` that abs(roll) is below ``lo`` (rad) to the first
+    time after that it reaches ``hi`` (rad). Returns {"rate", "t0", "t1", "roll0", "roll1",
+    "rms_log_residual", "points"} or None when the record never climbs from lo to hi."""
+    t = np.asarray(times, dtype=float)
+    r = np.abs(np.asarray(roll, dtype=float))
+    if not (0 < lo < hi):
+        raise ValueError(f"lo={lo}, hi={hi} must satisfy 0 < lo < hi (rad)")
+    after = t >= t_min
+    top = np.flatnonzero(after & (r >= hi))
+    if len(top) == 0:
+        return None
+    k1 = int(top[0])
+    below = np.flatnonzero(after[:k1] & (r[:k1] < lo))
+    k0 = int(below[-1]) + 1 if len(below) else int(np.flatnonzero(after)[0])
+    if k1 - k0 < 3:
+        return None
+    tt, lr = t[k0:k1 + 1], np.log(r[k0:k1 + 1])
+    a, b = np.polyfit(tt, lr, 1)
+    res = lr - (a * tt + b)
+    return {"rate": float(a), "t0": float(tt[0]), "t1": float(tt[-1]), "roll0": float(r[k0]), "roll1": float(r[k1]),
+            "rms_log_residual": float(np.sqrt(np.mean(res ** 2))), "points": int(k1 - k0 + 1)}
+
+
+def zero_crossings(times, roll) -> np.ndarray:
+    """Times (s) at which the roll changes sign, linearly interpolated."""
+    t = np.asarray(times, dtype=float)
+    r = np.asarray(roll, dtype=float)
+    k = np.flatnonzero(np.sign(r[:-1]) * np.sign(r[1:]) < 0)
+    return t[k] - r[k] * (t[k + 1] - t[k]) / (r[k + 1] - r[k])
+
+
+def lowest_hull_point(y_cog, roll, H: float, beam: float, depth: float) -> np.ndarray:
+    """Height (m) of the lowest corner of the rectangular hull (``beam`` x ``depth``, G ``H`` above
+    the keel on the centre line) for series of G's height and the roll (rad)."""
+    y = np.asarray(y_cog, dtype=float)
+    th = np.asarray(roll, dtype=float)
+    c, s = np.cos(th), np.sin(th)
+    lows = [y + s * x + c * z for x in (-0.5 * beam, 0.5 * beam) for z in (-H, depth - H)]
+    return np.min(lows, axis=0)
