@@ -75,6 +75,39 @@ def floating_checks(dx: float, device: str) -> dict:
     return out
 
 
+def heel_table(rows) -> str:
+    """The heel check as Markdown: t = 0 moment, times to 2x and 4x the start, the fitted rate."""
+    def f2(v):
+        return "-" if v is None else f"{v:.2f}"
+
+    extra = rows[0].get("extra_inertia") if rows else 0
+    out = ["| heel (deg) | M(t=0) SPH / hydrostatic (N m) | t to 2x heel (s): SPH / I / I+Ia"
+           + (" / I+Ia+extra" if extra else "") + " | t to 4x heel (s), same | fitted rate (1/s) | window (s) | "
+           "abs(roll) in window (deg) | lambda: I / I+Ia (1/s) | grounded at (s) | first upright (s): SPH / I / I+Ia"
+           + (" / I+Ia+extra" if extra else "") + " | period (s): SPH / I / I+Ia |",
+           "|---|---|---|---|---|---|---|---|---|---|---|"]
+    tags = ("", "_added") + (("_extra",) if extra else ())
+    for r in rows:
+        fit = r["fit"]
+        t2 = " / ".join(f2(r.get(k)) for k in ["t_2x"] + [f"t_2x_free{t}" for t in tags])
+        t4 = " / ".join(f2(r.get(k)) for k in ["t_4x"] + [f"t_4x_free{t}" for t in tags])
+        zc = r.get("zero_crossings") or []
+        up = " / ".join([f2(zc[0] if zc else None)] + [f2(r.get(f"first_upright_free{t}")) for t in tags])
+        per = " / ".join(f2(r.get(k)) for k in ("period", "period_predicted", "period_predicted_added"))
+        if fit is None:
+            rate = window = span = "-"
+        else:
+            rate = f"{fit['rate']:.2f}"
+            window = f"{fit['t0']:.2f} to {fit['t1']:.2f}"
+            span = f"{math.degrees(fit['roll0']):.2f} to {math.degrees(fit['roll1']):.1f}"
+        heeled, stable = bool(r["heel_deg"]), bool(r.get("period_predicted"))
+        out.append(
+            f"| {r['heel_deg']:g} | {r['moment0']:.2f} / {r['hydrostatic_moment0']:.2f} | {t2 if heeled else '-'} | "
+            f"{t4 if heeled else '-'} | {rate} | {window} | {span} | {r['lambda']:.2f} / {r['lambda_added']:.2f} | "
+            f"{f2(r['t_ground'])} | {up if stable else '-'} | {per if stable else '-'} |")
+    return "\n".join(out)
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--device", default="cuda:0")
@@ -100,6 +133,9 @@ def main(argv=None):
     p.add_argument("--heel-case", type=int, default=1, choices=[1, 2, 3])
     p.add_argument("--heel-H", type=float, default=0.625, help="height of G above the keel in m (default 0.625)")
     p.add_argument("--heel-t-end", type=float, default=4.0, help="length of each heel-check run in s (default 4)")
+    p.add_argument("--reuse", action="store_true", help="heel check: analyse the series already under --out again")
+    p.add_argument("--extra-inertia", type=float, default=0.0,
+                   help="heel check: a further roll inertia (kg m^2/m) for the free-roll comparison, e.g. measured")
     a = p.parse_args(argv)
     if a.heel_check:
         from warpsph.sweeps_ballast import heel_check
@@ -109,24 +145,12 @@ def main(argv=None):
         keys = ("heel_deg", "moment0", "hydrostatic_moment0", "t_2x", "t_2x_predicted", "t_2x_predicted_added",
                 "max_abs_roll_deg", "t_ground", "wall_seconds")
         rows = heel_check(a.heel_case, a.heel_H, heels, a.dx, a.device, t_end=a.heel_t_end,
-                          series_dir=os.path.join(a.out, "heel_check"),
+                          series_dir=os.path.join(a.out, "heel_check"), reuse=a.reuse, extra_inertia=a.extra_inertia,
                           echo=lambda r: print(json.dumps({k: r.get(k) for k in keys} | {"fit": r["fit"]},
                                                           default=float), flush=True))
         with open(os.path.join(a.out, "heel_check.json"), "w") as f:
             json.dump(rows, f, indent=2, default=float)
-        print("| heel (deg) | M(t=0) (N m) | hydrostatic (N m) | fitted rate (1/s) | window (s) | abs(roll) (deg) "
-              "| lambda, lambda with added I (1/s) | t 2x heel (s) | predicted (s) | grounded (s) |")
-        print("|---|---|---|---|---|---|---|---|---|---|")
-        for r in rows:
-            f = r["fit"]
-            fit = ("-", "-", "-") if f is None else (f"{f['rate']:.2f}", f"{f['t0']:.2f} to {f['t1']:.2f}",
-                                                     f"{math.degrees(f['roll0']):.2f} to {math.degrees(f['roll1']):.1f}")
-            t2, tg = r.get("t_2x"), r["t_ground"]
-            pred = (f"{r['t_2x_predicted']:.2f}, {r['t_2x_predicted_added']:.2f}"
-                    if r.get("t_2x_predicted") else "-")
-            print(f"| {r['heel_deg']:g} | {r['moment0']:.2f} | {r['hydrostatic_moment0']:.2f} | {fit[0]} | {fit[1]} | "
-                  f"{fit[2]} | {r['lambda']:.2f}, {r['lambda_added']:.2f} | {'-' if t2 is None else f'{t2:.2f}'} | "
-                  f"{pred} | {'-' if tg is None else f'{tg:.2f}'} |")
+        print(heel_table(rows))
         return 0
     flume_params = {k: v for k, v in (("length", a.flume_length), ("damping_length", a.flume_damping_length))
                     if v is not None}

@@ -114,3 +114,24 @@ def test_calm_water_and_wall_pressure_floor_defaults():
     assert still.wall_pressure_floor is None
     # the flap is still a wall
     assert any(g.name == "flap" and g.count > 0 for g in still.wall_groups)
+
+
+def test_growth_fit_and_free_roll_against_closed_forms():
+    from warpsph.analysis.ballast import fit_growth_rate, free_roll, instability_rate, zero_crossings
+
+    t = np.linspace(0.0, 3.0, 301)
+    fit = fit_growth_rate(t, -1e-3 * np.exp(1.7 * t), lo=2e-3, hi=0.1)
+    assert fit["rate"] == pytest.approx(1.7, rel=1e-9)
+    # the window runs from the first point at or above lo to the first at or above hi
+    assert fit["t0"] == pytest.approx(t[np.argmax(1e-3 * np.exp(1.7 * t) >= 2e-3)])
+    assert fit["roll1"] >= 0.1 > 1e-3 * np.exp(1.7 * (fit["t1"] - 0.01))
+    assert fit_growth_rate(t, 1e-3 * np.exp(-t), lo=2e-3, hi=0.1) is None
+    # small heel: the static moment is linear, -Delta g GM theta, so the free roll from rest is
+    # theta0 cosh(lambda t) for GM < 0 and theta0 cos(omega t) for GM > 0
+    h = hydrostatics(1, 0.625)
+    lam = instability_rate(h, 32.55)
+    th = free_roll(1, 0.625, 1e-4, t[:101], 32.55)
+    assert np.allclose(th, 1e-4 * np.cosh(lam * t[:101]), rtol=2e-3)
+    h = hydrostatics(1, 0.25)
+    th = free_roll(1, 0.25, 1e-4, t, 32.55)
+    assert zero_crossings(t, th)[0] == pytest.approx(0.25 * roll_period(h, 32.55), rel=2e-3)

@@ -399,8 +399,8 @@ def plot_righting_levers(path, *, Hs=(0.25, 0.375, 0.5, 0.625), cases=(1, 2, 3),
 
 
 def heel_check(case: int = 1, H: float = 0.625, heels=(0.0,), dx: float | None = None, device: str = "cpu", *,
-               t_end: float = 3.0, output_dt: float = 0.01, flap: bool = False, series_dir: str | None = None,
-               scene_kwargs: dict | None = None, echo=None, **run_kwargs) -> list[dict]:
+               t_end: float = 3.0, extra_inertia: float = 0.0, output_dt: float = 0.01, flap: bool = False, series_dir: str | None = None,
+               scene_kwargs: dict | None = None, echo=None, reuse: bool = False, **run_kwargs) -> list[dict]:
     """The ship started heeled by each of ``heels`` (rad), calm water by default: growth or righting.
 
     For every heel: the fluid moment about G at t = 0 against the hydrostatic -Delta g GZ(heel);
@@ -410,11 +410,15 @@ def heel_check(case: int = 1, H: float = 0.625, heels=(0.0,), dx: float | None =
     :func:`warpsph.analysis.ballast.added_roll_inertia`; the slope of ln abs(roll) from twice the
     start to 20 deg or the grounding (lowest hull corner within dx of the floor), whichever first;
     for GM > 0 the zero crossings and the period against 2 pi sqrt(I / (Delta g GM)). Returns one
-    dict per heel (host data); ``series_dir`` gets each run's series as ``heel<D>deg.csv``.
+    dict per heel (host data); ``series_dir`` gets each run's series as ``heel<D>deg.csv``; with
+    ``reuse`` a series already there is analysed again instead of run (the stats then lack the run's
+    wall time). The free-roll columns integrate I theta'' = -Delta g GZ(theta) from the start
+    (:func:`warpsph.analysis.ballast.free_roll`) with I, I + the added inertia, and I + the added
+    inertia + ``extra_inertia`` (default 0; kg m^2 per metre, e.g. the one a GM > 0 control measured).
     """
     import warpsph as ws
-    from .analysis.ballast import (added_roll_inertia, fit_growth_rate, hydrostatics, instability_rate,
-                                   lowest_hull_point, roll_period, zero_crossings)
+    from .analysis.ballast import (added_roll_inertia, capsize_time, fit_growth_rate, free_roll, hydrostatics,
+                                   instability_rate, lowest_hull_point, roll_period, zero_crossings)
 
     if series_dir:
         os.makedirs(series_dir, exist_ok=True)
@@ -424,33 +428,58 @@ def heel_check(case: int = 1, H: float = 0.625, heels=(0.0,), dx: float | None =
         scene = ws.scenes.ballast_ship(case=case, H=H, dx=dx, heel=heel, flap=flap, **(scene_kwargs or {}))
         p = scene.params["reference"]
         csv = os.path.join(series_dir, f"heel{math.degrees(heel):g}deg.csv") if series_dir else None
-        res = ws.run(scene, t_end=t_end, device=device, output_dt=output_dt, csv=csv, **run_kwargs)
-        t, roll = res.times, res.series["roll"]
+        if reuse and csv and os.path.exists(csv):
+            data = np.genfromtxt(csv, delimiter=",", names=True, deletechars="")
+            series = {k: np.asarray(data[k]) for k in data.dtype.names}
+            t = series["t"]
+            stats = {"particles": scene.n_particles, "steps": int(series["steps"][-1]), "wall_seconds": None,
+                     "device": "(series reused)"}
+            capsized_at = capsize_time(t, series["roll"])
+        else:
+            res = ws.run(scene, t_end=t_end, device=device, output_dt=output_dt, csv=csv, **run_kwargs)
+            series, t, stats, capsized_at = res.series, res.times, res.stats, res.capsized_at
+        roll = series["roll"]
         h = hydrostatics(case, H, params=p, rho0=scene.rho0)
         inertia = float(p["hull"]["inertia"])
         i_add = added_roll_inertia(h, scene.rho0)
         g = float(-scene.gravity[1])
         lam = instability_rate(h, inertia, g)
         lam_add = instability_rate(h, inertia + i_add, g)
-        low = lowest_hull_point(res.series["hull.y"], roll, H, p["hull"]["beam"], p["hull"]["depth"])
+        low = lowest_hull_point(series["hull.y"], roll, H, p["hull"]["beam"], p["hull"]["depth"])
         grounded = np.flatnonzero(low < scene.dx)
         t_ground = float(t[grounded[0]]) if len(grounded) else None
         row = {"case": case, "H": float(H), "heel_deg": math.degrees(heel), "dx": scene.dx, "t_end": float(t[-1]),
                "GM": h.GM, "inertia": inertia, "added_inertia": i_add, "lambda": lam, "lambda_added": lam_add,
-               "moment0": float(res.series["hull.moment"][0]), "hydrostatic_moment0": scene.params["hydrostatic_moment0"],
+               "moment0": float(series["hull.moment"][0]), "hydrostatic_moment0": scene.params["hydrostatic_moment0"],
                "linear_moment0": -h.mass * g * h.GM * math.sin(heel),
-               "fy0_over_weight": float(res.series["hull.fy"][0] / (p["hull"]["mass"] * g)),
+               "fy0_over_weight": float(series["hull.fy"][0] / (p["hull"]["mass"] * g)),
                "max_abs_roll_deg": float(np.degrees(np.max(np.abs(roll)))), "final_roll_deg": float(np.degrees(roll[-1])),
                "t_ground": t_ground, "roll_at_ground_deg": float(np.degrees(roll[grounded[0]])) if len(grounded) else None,
-               "capsized_at": res.capsized_at, "particles": res.stats["particles"], "steps": res.stats["steps"],
-               "wall_seconds": res.stats["wall_seconds"], "device": res.stats["device"]}
+               "capsized_at": capsized_at, "particles": stats["particles"], "steps": stats["steps"],
+               "wall_seconds": stats["wall_seconds"], "device": stats["device"]}
+        row["extra_inertia"] = extra_inertia
         if heel != 0.0:
             a0 = abs(heel)
+            free = {"": free_roll(case, H, heel, t, inertia, params=p, rho0=scene.rho0, g=g),
+                    "_added": free_roll(case, H, heel, t, inertia + i_add, params=p, rho0=scene.rho0, g=g)}
+            if extra_inertia:
+                free["_extra"] = free_roll(case, H, heel, t, inertia + i_add + extra_inertia, params=p,
+                                           rho0=scene.rho0, g=g)
+
+            def first(x, level):
+                hit = np.flatnonzero(np.abs(x) >= level)
+                return float(t[hit[0]]) if len(hit) else None
+
             for k in (2, 4):
-                hit = np.flatnonzero(np.abs(roll) >= k * a0)
-                row[f"t_{k}x"] = float(t[hit[0]]) if len(hit) else None
+                row[f"t_{k}x"] = first(roll, k * a0)
                 row[f"t_{k}x_predicted"] = math.acosh(k) / lam if lam > 0 else None
                 row[f"t_{k}x_predicted_added"] = math.acosh(k) / lam_add if lam_add > 0 else None
+                for tag, x in free.items():
+                    row[f"t_{k}x_free{tag}"] = first(x, k * a0)
+            if h.GM > 0:
+                for tag, x in free.items():
+                    zc = zero_crossings(t, x)
+                    row[f"first_upright_free{tag}"] = float(zc[0]) if len(zc) else None
         # fit up to 20 deg, the grounding or the largest roll reached, whichever is least
         reached = np.abs(roll[:grounded[0] + 1]) if t_ground is not None else np.abs(roll)
         hi = min(math.radians(20.0), 0.95 * float(np.max(reached)))

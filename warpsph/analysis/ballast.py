@@ -225,3 +225,30 @@ def lowest_hull_point(y_cog, roll, H: float, beam: float, depth: float) -> np.nd
     c, s = np.cos(th), np.sin(th)
     lows = [y + s * x + c * z for x in (-0.5 * beam, 0.5 * beam) for z in (-H, depth - H)]
     return np.min(lows, axis=0)
+
+
+def free_roll(case: int, H: float, heel0: float, times, inertia: float, *, params: dict | None = None,
+              rho0: float = 1000.0, g: float = 9.81) -> np.ndarray:
+    """Roll (rad) at ``times`` of the hull released at rest from ``heel0`` (rad) and moved by its static
+    moment only: I theta'' = -Delta g GZ(theta) (:func:`righting_lever`, ballast water level), no
+    damping, no sway or heave; ``inertia`` (kg m^2 per metre) the roll inertia, added inertia included.
+    Stops following (NaN) past 80 deg."""
+    from scipy.integrate import solve_ivp
+
+    from ..scenes.ballast import reference_params, ship_mass
+
+    p = params if params is not None and "hull" in params and "numerics" in params else reference_params(params)
+    mass = ship_mass(case, p, rho0)["total"]
+    table = np.radians(np.linspace(-80.0, 80.0, 321))
+    gz = righting_lever(case, H, table, params=p, rho0=rho0)
+
+    def rhs(_t, y):
+        return [y[1], -mass * g * np.interp(y[0], table, gz) / inertia]
+
+    t = np.asarray(times, dtype=float)
+    out = np.full(len(t), np.nan)
+    far = lambda _t, y: abs(y[0]) - table[-1]  # noqa: E731
+    far.terminal = True
+    sol = solve_ivp(rhs, (t[0], t[-1]), [heel0, 0.0], t_eval=t, events=far, rtol=1e-9, atol=1e-12, max_step=0.01)
+    out[:len(sol.t)] = sol.y[0]
+    return out
