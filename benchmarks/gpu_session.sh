@@ -8,7 +8,11 @@
 #                                            1:10:0.25 at dx 0.002, batched 10 frequencies a launch
 #   bash benchmarks/gpu_session.sh d OUT     the flap's waves on the flume (dx 0.01), the heeled
 #                                            calm-water check, the ship study at H = 0.25, 0.375
-#   bash benchmarks/gpu_session.sh e OUT     the ship study at H = 0.5, 0.625; sloshing convergence
+#   bash benchmarks/gpu_session.sh e OUT     the ship study at H = 0.5, 0.625; the batched sloshing
+#                                            groups omega 1 to 5 again, with each member's own health
+# (the sloshing convergence, dx 0.004/0.003/0.002 x omega 2/4/8 one run at a time, ran as
+#  python3 benchmarks/sloshing_gpu.py --device cuda:0 --conv-dx 0.004,0.003,0.002 --conv-omega 2,4,8
+#  --budget-s 230 --skip timing,sweep --out OUT)
 # SMOKE=1 runs the same commands at tiny sizes on the CPU (to check them before a GPU call).
 set -u
 part=$1
@@ -29,7 +33,7 @@ if [ "${SMOKE:-0}" = 1 ]; then
   SL="--dx 0.01 --conv-dx 0.01 --conv-omega 8 --omega 8:10:2 --periods 2 --budget-s 60"
   BA="--dx 0.04 --t-end 0.2 --Hs 0.5 --cases 2 --flume-t-end 0 --time-budget 30"
   SW="--dx 0.01 --omega 8:10:1 --periods 2 --batch 2 --budget-s 60"; TM="--dx 0.01 --periods 2"
-  CV="--conv-dx 0.01,0.008 --conv-omega 8 --periods 2 --budget-s 60"
+  SR="--dx 0.01 --omega 1:3:1 --periods 2 --batch 2 --budget-s 60"
   FL="--dx 0.04 --flume-t-end 0.3"; HC="--dx 0.04 --heel-t-end 0.3"
   B1="--dx 0.04 --t-end 0.2 --Hs 0.25 --flume-t-end 0 --time-budget 60"
   B2="--dx 0.04 --t-end 0.2 --Hs 0.625 --flume-t-end 0 --time-budget 60"
@@ -38,7 +42,7 @@ else
   SL="--dx 0.002 --budget-s 170 --workers 4"
   BA="--dx 0.01 --t-end 10 --time-budget 140"
   SW="--dx 0.002 --batch 10 --budget-s 330"; TM="--dx 0.002"
-  CV="--conv-dx 0.004,0.003,0.002 --budget-s 170"
+  SR="--dx 0.002 --omega 1:5:0.25 --batch 10 --budget-s 200"
   FL="--dx 0.01 --flume-t-end 8"; HC="--dx 0.01 --heel-t-end 4"
   B1="--dx 0.01 --t-end 10 --Hs 0.25,0.375 --flume-t-end 0 --time-budget 290"
   B2="--dx 0.01 --t-end 10 --Hs 0.5,0.625 --flume-t-end 0 --time-budget 290"
@@ -62,7 +66,7 @@ elif [ "$part" = d ]; then
   run ballast_low 340 python3 benchmarks/ballast_gpu.py --device "$dev" --jobs 1 $B1 --out "$out/res/ballast_low"
 elif [ "$part" = e ]; then
   run ballast_high 340 python3 benchmarks/ballast_gpu.py --device "$dev" --jobs 1 $B2 --out "$out/res/ballast_high"
-  run sloshing_convergence 190 python3 benchmarks/sloshing_gpu.py --device "$dev" $CV --skip timing,sweep --out "$out/res/sloshing_conv"
+  run sloshing_resonance 240 python3 benchmarks/sloshing_gpu.py --device "$dev" $SR --skip timing,convergence --out "$out/res/sloshing_resonance"
 else
   run sloshing_sweep 200 python3 benchmarks/sloshing_gpu.py --device "$dev" $SL --skip timing,convergence --out "$out/res/sloshing_sweep"
   run ballast 250 python3 benchmarks/ballast_gpu.py --device "$dev" $BA --out "$out/res/ballast"

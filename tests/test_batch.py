@@ -72,3 +72,22 @@ def test_batch_refuses_rigid_bodies():
     from warpsph.batch import combine
     with pytest.raises(NotImplementedError, match="rigid bodies"):
         combine([sc, sc])
+
+
+def test_health_is_counted_per_member():
+    # member 1 starts 20 % compressed: its own health must fail, member 0's must not, and the
+    # batch total keeps both
+    def tank():
+        b = ws.SceneBuilder(dim=2, dx=0.02, c0=10.0)
+        b.add_fluid_box((0.0, 0.0), (0.2, 0.1))
+        b.add_walls(box=((0.0, 0.0), (0.2, 0.2)), name="tank")
+        return b.build()
+    calm, squeezed = tank(), tank()
+    squeezed = squeezed.replace(fluid_rho=squeezed.fluid_rho * 1.2)
+    res = batch.run_batch([calm, squeezed], 0.004, device="cpu", health="count", output_dt=0.002)
+    h0, h1 = res[0].stats["health"], res[1].stats["health"]
+    assert h0["failures"] == {}
+    assert h1["failures"].get("density", 0) >= 2
+    assert h1["batch_failures"] == h0["batch_failures"] and h1["batch_failures"].get("density", 0) >= 2
+    assert np.max(res[0].series["max_compression"]) < 0.05
+    assert np.max(res[1].series["max_compression"]) > 0.1

@@ -128,6 +128,7 @@ def combine(scenes: list[Scene], *, gap: float | None = None) -> Scene:
         hi_all = hi_s if hi_all is None else np.maximum(hi_all, hi_s)
     params = dict(first.params)
     params["batch"] = {"members": len(scenes), "offsets": [o[0] for o in offsets],
+                       "fluid_counts": [sc.n_fluid for sc in scenes],
                        "member_params": [sc.params for sc in scenes]}
     return dataclasses.replace(
         first,
@@ -159,6 +160,13 @@ def split(result, scenes: list[Scene], t_ends: list[float] | None = None):
         keep = np.ones(len(result.times), bool) if t_ends is None else result.times <= t_ends[k] + 1e-12
         series = {key: np.asarray(v)[keep] for key, v in series.items()}
         stats = dict(result.stats)
+        health = stats.get("health")
+        if health and "member_failures" in health:
+            # the member's own failures; the whole batch's stay under "batch_failures"
+            health = {key: val for key, val in health.items() if key != "member_failures"}
+            health["batch_failures"] = health["failures"]
+            health["failures"] = result.stats["health"]["member_failures"][k]
+            stats["health"] = health
         stats.update({"batch_members": len(scenes), "batch_particles": result.stats["particles"],
                       "particles": sc.n_particles, "fluid_particles": sc.n_fluid, "wall_particles": sc.n_wall})
         res = Result(times=result.times[keep], series=series, particles={}, stats=stats, scene=sc)

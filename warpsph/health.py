@@ -130,6 +130,18 @@ class Health:
         """Rotation (cos, sin, 0) of each wall group since t = 0, shape (groups,)."""
         self.failures: dict[str, int] = {}
         """Number of output times at which each check failed."""
+        batch = sc.params.get("batch") if isinstance(sc.params, dict) else None
+        counts_per_member = list(batch["fluid_counts"]) if batch and "fluid_counts" in batch else [m.n_fluid]
+        self.n_members = len(counts_per_member)
+        self.member = wp.array(np.repeat(np.arange(self.n_members, dtype=np.int32), counts_per_member), dtype=wp.int32,
+                               device=d) if m.n_fluid else wp.zeros(1, dtype=wp.int32, device=d)
+        """Batch member of each fluid particle, by scene index (0 outside a batch), shape (n_fluid,)."""
+        self.member_counts = wp.zeros((self.n_members, 3), dtype=wp.int32, device=d)
+        """Per member: [non-finite, outside, in a wall] at this check, int32, shape (members, 3)."""
+        self.member_dev = wp.zeros(self.n_members, dtype=float, device=d)
+        """Per member: largest compression rho / rho0 - 1 at this check, shape (members,)."""
+        self.member_failures: list[dict[str, int]] = [{} for _ in range(self.n_members)]
+        """Per batch member: number of output times at which each check failed for its own particles."""
         self.first_failure: str | None = None
         x_lo = self.lo.copy()
         # parking row: below and left of the lost-particle box, slots 3h apart along -x
@@ -151,6 +163,8 @@ class Health:
         big = np.iinfo(np.int32).max
         self.first.fill_(big)
         self.max_dev.fill_(-1.0e30)
+        self.member_counts.zero_()
+        self.member_dev.fill_(-1.0e30)
         if self.n_pieces and m.dim == 2:
             wp.launch(health_kernels.wall_group_poses, dim=self.rotation.shape[0],
                       inputs=[state.x, self.ref_a, self.ref_b, self.ref_a0, self.ref_b0, self.rotation], device=d)
@@ -159,7 +173,7 @@ class Health:
                   inputs=[state.x, state.v, state.rho, s.fluid_ids, self.parked, m.params, lo, hi, m.dim,
                           self.piece_first, self.piece_count, self.piece_group, self.verts, self.n_pieces,
                           self.ref_a, self.ref_a0, self.rotation, float(self.depth), self.counts, self.first,
-                          self.max_dev], device=d)
+                          self.max_dev, self.member, self.member_counts, self.member_dev], device=d)
         wp.launch(health_kernels.locate_density_extreme, dim=m.n_fluid,
                   inputs=[state.x, state.rho, s.fluid_ids, self.parked, m.params, self.max_dev, self.first],
                   device=d)
@@ -205,6 +219,8 @@ class Health:
         if dt_min < self.dt_floor:
             found.append(("dt_collapse", None, f"the stable time step collapsed to {dt_min:.3g} s, below "
                                                f"dt_floor = {self.dt_floor:.3g} s, since the last output"))
+        if self.n_members > 1:
+            self._count_members(row, found, dt_min)
         if not found:
             return None
         for what, _, _ in found:
@@ -215,6 +231,30 @@ class Health:
         if self.first_failure is None:
             self.first_failure = str(fail)
         return fail if self.mode == "stop" else None
+
+    def _count_members(self, row: dict, found: list, dt_min: float):
+        """Each batch member's own failures at this check, and its health series "s{k}/..."."""
+        from .batch import prefix
+
+        mc = self.member_counts.numpy()
+        dev = self.member_dev.numpy()
+        for k in range(self.n_members):
+            pre = prefix(k)
+            row[pre + "max_compression"] = float(dev[k])
+            row[pre + "particles_in_wall"] = float(mc[k, 2])
+            own = []
+            if mc[k, 0] > 0:
+                own.append("nonfinite")
+            if mc[k, 2] > 0:
+                own.append("crossed_wall")
+            if dev[k] > self.max_density_error:
+                own.append("density")
+            if mc[k, 1] > 0 and not self.remove_lost:
+                own.append("left_domain")
+            if dt_min < self.dt_floor:
+                own.append("dt_collapse")  # one time step for the whole batch: every member's
+            for what in own:
+                self.member_failures[k][what] = self.member_failures[k].get(what, 0) + 1
 
     def _group_near(self, state, i: int) -> str:
         m = self.solver.model
@@ -256,8 +296,11 @@ class Health:
 
     def stats(self) -> dict:
         """Summary for ``result.stats``."""
-        return {"mode": self.mode, "failures": dict(self.failures), "first_failure": self.first_failure,
-                "max_density_error": self.max_density_error, "dt_floor": self.dt_floor}
+        out = {"mode": self.mode, "failures": dict(self.failures), "first_failure": self.first_failure,
+               "max_density_error": self.max_density_error, "dt_floor": self.dt_floor}
+        if self.n_members > 1:
+            out["member_failures"] = [dict(f) for f in self.member_failures]
+        return out
 
 
 def stability_limit(scene, *, cfl: float = 0.25) -> dict[str, float]:

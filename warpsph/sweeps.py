@@ -171,7 +171,9 @@ def run_sloshing_batch(omegas, dx: float, device: str = "cpu", *, periods: float
     The members share the solver's constants, so they take one speed of sound, the largest that
     any of them would choose alone (unless ``scene_kwargs`` gives ``c0``), and one time step; each
     runs ``periods`` of its own period and is fitted as in :func:`run_sloshing`. The output
-    interval is that of the fastest member. ``health_failures`` counts the whole batch's events.
+    interval is that of the fastest member. ``health_failures`` counts the member's own failed
+    checks (its particles; a collapse of the shared time step counts for every member) and
+    ``max_density_error`` is its largest compression at the outputs.
     """
     import warpsph as ws
     from . import batch
@@ -198,7 +200,8 @@ def run_sloshing_batch(omegas, dx: float, device: str = "cpu", *, periods: float
                "periods": float(periods), "fluid_particles": scene.n_fluid, "particles": scene.n_particles,
                "steps": res.stats["steps"], "wall_seconds": res.stats["wall_seconds"],
                "device": res.stats["device"] + f" (batch of {len(omegas)})", "c0": scene.c0,
-               "max_density_error": float("nan"),
+               "max_density_error": float(np.max(res.series["max_compression"])) if "max_compression" in res.series
+               else float("nan"),
                "health_failures": int(sum((res.stats.get("health") or {}).get("failures", {}).values())),
                "error": "", "amplitude_1": fit1.amplitude, "phase_lag_1": fit1.phase_lag,
                "relative_residual_1": fit1.relative_residual, "amplitude_2": fit2.amplitude,
@@ -408,12 +411,12 @@ def plot_moment_fit(times, moment, fits, path, *, title: str = ""):
 
 
 def plot_sloshing_sweep(table: dict, prefix: str, *, natural_omega: float | None = None,
-                        extra: dict | None = None) -> list[str]:
+                        extra: dict | None = None, label: str | None = None) -> list[str]:
     """Phase lag (fig. 6), amplitude (fig. 7) and second frequency (fig. 8) against omega from a
-    sweep table; ``extra`` = {label: table} overlays other sweeps (e.g. other resolutions).
+    sweep table (legend ``label``, default its dx); ``extra`` = {label: table} overlays other sweeps.
     Writes ``<prefix>_phase.png``, ``<prefix>_amplitude.png``, ``<prefix>_second_omega.png``."""
     plt = _pyplot()
-    tables = {f"dx = {np.nanmax(table['dx']):g} m": table}
+    tables = {label or f"dx = {np.nanmax(table['dx']):g} m": table}
     tables.update(extra or {})
     paths = []
 
@@ -422,7 +425,7 @@ def plot_sloshing_sweep(table: dict, prefix: str, *, natural_omega: float | None
         ax.set_ylabel(ylabel)
         if natural_omega:
             ax.axvline(natural_omega, color="0.5", ls=":", lw=1, label=f"omega1 linear = {natural_omega:.2f} rad/s")
-        ax.legend(fontsize=7)
+        ax.legend(fontsize=6, framealpha=0.6)
         ax.grid(alpha=0.3)
         fig.tight_layout()
         p = f"{prefix}_{name}.png"
@@ -430,20 +433,20 @@ def plot_sloshing_sweep(table: dict, prefix: str, *, natural_omega: float | None
         plt.close(fig)
         paths.append(p)
 
-    fig, ax = plt.subplots(figsize=(5.5, 3.6), dpi=110)
+    fig, ax = plt.subplots(figsize=(6.5, 4.2), dpi=110)
     for k, (lab, tb) in enumerate(tables.items()):
         ax.plot(tb["omega"], np.degrees(tb["phase_lag_1"]), f"C{k}o-", ms=3, lw=1, label=f"alpha1 (eq. 17), {lab}")
         ax.plot(tb["omega"], np.degrees(tb["phase_lag_2"]), f"C{k}x--", ms=4, lw=0.8, label=f"alpha2 (eq. 18), {lab}")
     finish(fig, ax, "phase", "phase lag (deg)")
 
-    fig, ax = plt.subplots(figsize=(5.5, 3.6), dpi=110)
+    fig, ax = plt.subplots(figsize=(6.5, 4.2), dpi=110)
     for k, (lab, tb) in enumerate(tables.items()):
         ax.plot(tb["omega"], tb["amplitude_1"], f"C{k}o-", ms=3, lw=1, label=f"A1 (eq. 17), {lab}")
         ax.plot(tb["omega"], tb["amplitude_2"], f"C{k}x--", ms=4, lw=0.8, label=f"A2 (eq. 18), {lab}")
         ax.plot(tb["omega"], tb["second_amplitude"], f"C{k}^:", ms=3, lw=0.8, label=f"B (eq. 18), {lab}")
     finish(fig, ax, "amplitude", "moment amplitude (N m)")
 
-    fig, ax = plt.subplots(figsize=(5.5, 3.6), dpi=110)
+    fig, ax = plt.subplots(figsize=(6.5, 4.2), dpi=110)
     for k, (lab, tb) in enumerate(tables.items()):
         ax.plot(tb["omega"], tb["second_omega"], f"C{k}o", ms=4, label=f"varpi (eq. 18), {lab}")
     w = np.array([np.nanmin(table["omega"]), np.nanmax(table["omega"])])

@@ -8,6 +8,11 @@ the counts and first offenders of every failure a run can stop on.
 ``max_dev`` (float): [0] largest |rho / rho0 - 1| and [1] largest compression rho / rho0 - 1 over
 the finite, active fluid particles.
 
+``member`` (int32, by scene index) names the member of a batch (:mod:`warpsph.batch`) each fluid
+particle belongs to (all 0 outside a batch); ``member_counts`` (members x 3: non-finite, outside,
+in a wall) and ``member_dev`` (largest compression per member) split the same checks by member, so
+that a batched sweep reports each scene's own health.
+
 ``parked`` is indexed by the scene index ``ids[i]`` of fluid particle i, which the solver's
 reordering by grid cell does not change.
 
@@ -103,19 +108,25 @@ def check_fluid(
     counts: wp.array(dtype=wp.int32),
     first: wp.array(dtype=wp.int32),
     max_dev: wp.array(dtype=float),
+    member: wp.array(dtype=wp.int32),
+    member_counts: wp.array2d(dtype=wp.int32),
+    member_dev: wp.array(dtype=float),
 ):
     """Health of fluid particle i: finite, inside the domain box, out of every wall solid."""
     i = wp.tid()
     if parked[ids[i]] != 0:
         return
+    mb = member[ids[i]]
     xi = x[i]
     if not (wp.isfinite(xi) and wp.isfinite(v[i]) and wp.isfinite(rho[i])):
         wp.atomic_add(counts, NONFINITE, 1)
         wp.atomic_min(first, NONFINITE, i)
+        wp.atomic_add(member_counts, mb, NONFINITE, 1)
         return
     dev = rho[i] / prm.rho0 - 1.0
     wp.atomic_max(max_dev, 0, wp.abs(dev))
     wp.atomic_max(max_dev, 1, dev)
+    wp.atomic_max(member_dev, mb, dev)
     out = int(0)
     for ax in range(dim):
         if xi[ax] < lo[ax] or xi[ax] > hi[ax]:
@@ -123,6 +134,7 @@ def check_fluid(
     if out != 0:
         wp.atomic_add(counts, OUTSIDE, 1)
         wp.atomic_min(first, OUTSIDE, i)
+        wp.atomic_add(member_counts, mb, OUTSIDE, 1)
         return
     for k in range(n_pieces):
         g = piece_group[k]
@@ -136,6 +148,7 @@ def check_fluid(
         if depth_in_piece(p, piece_first[k], piece_count[k], verts, dim) > depth:
             wp.atomic_add(counts, IN_WALL, 1)
             wp.atomic_min(first, IN_WALL, i)
+            wp.atomic_add(member_counts, mb, IN_WALL, 1)
             return
 
 
