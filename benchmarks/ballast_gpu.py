@@ -14,7 +14,9 @@ the same total steps/s as one alone); --time-budget stops starting new runs.
 --heel-check: case --heel-case (1) at H = --heel-H (0.625 m), calm water (flap fixed), started heeled
 by each of --heels degrees (2), for --heel-t-end s (4), one run at a time: heel_check.json (the
 fitted growth rate of abs(roll), the t = 0 fluid moment against the hydrostatic one, lambda =
-sqrt(Delta g abs(GM) / I) with and without added inertia) and heel_check/heel<D>deg.csv (series).
+sqrt(Delta g abs(GM) / I) with and without added inertia; with --extra-inertia and --damping also
+the free roll with that extra inertia and damping) and heel_check/heel<D>deg.csv (series); --reuse
+analyses the series already there again.
 """
 
 from __future__ import annotations
@@ -80,12 +82,13 @@ def heel_table(rows) -> str:
     def f2(v):
         return "-" if v is None else f"{v:.2f}"
 
-    extra = rows[0].get("extra_inertia") if rows else 0
+    extra = bool(rows) and bool(rows[0].get("extra_inertia") or rows[0].get("damping"))
     out = ["| heel (deg) | M(t=0) SPH / hydrostatic (N m) | t to 2x heel (s): SPH / I / I+Ia"
-           + (" / I+Ia+extra" if extra else "") + " | t to 4x heel (s), same | fitted rate (1/s) | window (s) | "
+           + (" / I+Ia+extra with damping" if extra else "") + " | t to 4x heel (s), same | fitted rate (1/s), same | window (s) | "
            "abs(roll) in window (deg) | lambda: I / I+Ia (1/s) | grounded at (s) | first upright (s): SPH / I / I+Ia"
-           + (" / I+Ia+extra" if extra else "") + " | period (s): SPH / I / I+Ia |",
-           "|---|---|---|---|---|---|---|---|---|---|---|"]
+           + (" / I+Ia+extra with damping" if extra else "") + " | period (s): SPH / I / I+Ia | regression: "
+           "added inertia (kg m^2), damping (N m s), steady moment (N m) |",
+           "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     tags = ("", "_added") + (("_extra",) if extra else ())
     for r in rows:
         fit = r["fit"]
@@ -97,14 +100,16 @@ def heel_table(rows) -> str:
         if fit is None:
             rate = window = span = "-"
         else:
-            rate = f"{fit['rate']:.2f}"
+            rate = " / ".join([f"{fit['rate']:.2f}"] + [f2(r.get(f"rate_free{t}")) for t in tags])
             window = f"{fit['t0']:.2f} to {fit['t1']:.2f}"
             span = f"{math.degrees(fit['roll0']):.2f} to {math.degrees(fit['roll1']):.1f}"
         heeled, stable = bool(r["heel_deg"]), bool(r.get("period_predicted"))
+        g = r.get("regression")
+        reg = "-" if g is None else f"{g['added_inertia']:.1f}, {g['damping']:.1f}, {g['moment']:.2f}"
         out.append(
             f"| {r['heel_deg']:g} | {r['moment0']:.2f} / {r['hydrostatic_moment0']:.2f} | {t2 if heeled else '-'} | "
             f"{t4 if heeled else '-'} | {rate} | {window} | {span} | {r['lambda']:.2f} / {r['lambda_added']:.2f} | "
-            f"{f2(r['t_ground'])} | {up if stable else '-'} | {per if stable else '-'} |")
+            f"{f2(r['t_ground'])} | {up if stable else '-'} | {per if stable else '-'} | {reg} |")
     return "\n".join(out)
 
 
@@ -136,6 +141,8 @@ def main(argv=None):
     p.add_argument("--reuse", action="store_true", help="heel check: analyse the series already under --out again")
     p.add_argument("--extra-inertia", type=float, default=0.0,
                    help="heel check: a further roll inertia (kg m^2/m) for the free-roll comparison, e.g. measured")
+    p.add_argument("--damping", type=float, default=0.0,
+                   help="heel check: a linear roll damping (N m s/m) for that comparison, e.g. measured on a GM > 0 hull")
     a = p.parse_args(argv)
     if a.heel_check:
         from warpsph.sweeps_ballast import heel_check
@@ -146,6 +153,7 @@ def main(argv=None):
                 "max_abs_roll_deg", "t_ground", "wall_seconds")
         rows = heel_check(a.heel_case, a.heel_H, heels, a.dx, a.device, t_end=a.heel_t_end,
                           series_dir=os.path.join(a.out, "heel_check"), reuse=a.reuse, extra_inertia=a.extra_inertia,
+                          damping=a.damping,
                           echo=lambda r: print(json.dumps({k: r.get(k) for k in keys} | {"fit": r["fit"]},
                                                           default=float), flush=True))
         with open(os.path.join(a.out, "heel_check.json"), "w") as f:

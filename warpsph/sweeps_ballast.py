@@ -399,7 +399,7 @@ def plot_righting_levers(path, *, Hs=(0.25, 0.375, 0.5, 0.625), cases=(1, 2, 3),
 
 
 def heel_check(case: int = 1, H: float = 0.625, heels=(0.0,), dx: float | None = None, device: str = "cpu", *,
-               t_end: float = 3.0, extra_inertia: float = 0.0, output_dt: float = 0.01, flap: bool = False, series_dir: str | None = None,
+               t_end: float = 3.0, extra_inertia: float = 0.0, damping: float = 0.0, output_dt: float = 0.01, flap: bool = False, series_dir: str | None = None,
                scene_kwargs: dict | None = None, echo=None, reuse: bool = False, **run_kwargs) -> list[dict]:
     """The ship started heeled by each of ``heels`` (rad), calm water by default: growth or righting.
 
@@ -414,11 +414,15 @@ def heel_check(case: int = 1, H: float = 0.625, heels=(0.0,), dx: float | None =
     ``reuse`` a series already there is analysed again instead of run (the stats then lack the run's
     wall time). The free-roll columns integrate I theta'' = -Delta g GZ(theta) from the start
     (:func:`warpsph.analysis.ballast.free_roll`) with I, I + the added inertia, and I + the added
-    inertia + ``extra_inertia`` (default 0; kg m^2 per metre, e.g. the one a GM > 0 control measured).
+    inertia + ``extra_inertia`` (default 0; kg m^2 per metre) with the linear roll damping ``damping``
+    (N m s per metre): e.g. those a GM > 0 control measured. ``regression``: the added inertia,
+    damping and steady moment of :func:`warpsph.analysis.ballast.roll_hydrodynamics` from the record
+    (meaningful for an oscillating, GM > 0 hull).
     """
     import warpsph as ws
     from .analysis.ballast import (added_roll_inertia, capsize_time, fit_growth_rate, free_roll, hydrostatics,
-                                   instability_rate, lowest_hull_point, roll_period, zero_crossings)
+                                   instability_rate, lowest_hull_point, roll_hydrodynamics, roll_period,
+                                   zero_crossings)
 
     if series_dir:
         os.makedirs(series_dir, exist_ok=True)
@@ -458,13 +462,18 @@ def heel_check(case: int = 1, H: float = 0.625, heels=(0.0,), dx: float | None =
                "capsized_at": capsized_at, "particles": stats["particles"], "steps": stats["steps"],
                "wall_seconds": stats["wall_seconds"], "device": stats["device"]}
         row["extra_inertia"] = extra_inertia
+        row["damping"] = damping
+        try:
+            row["regression"] = roll_hydrodynamics(case, H, t, roll, inertia, params=p, rho0=scene.rho0, g=g)
+        except ValueError:
+            row["regression"] = None
         if heel != 0.0:
             a0 = abs(heel)
             free = {"": free_roll(case, H, heel, t, inertia, params=p, rho0=scene.rho0, g=g),
                     "_added": free_roll(case, H, heel, t, inertia + i_add, params=p, rho0=scene.rho0, g=g)}
-            if extra_inertia:
-                free["_extra"] = free_roll(case, H, heel, t, inertia + i_add + extra_inertia, params=p,
-                                           rho0=scene.rho0, g=g)
+            if extra_inertia or damping:
+                free["_extra"] = free_roll(case, H, heel, t, inertia + i_add + extra_inertia, damping=damping,
+                                           params=p, rho0=scene.rho0, g=g)
 
             def first(x, level):
                 hit = np.flatnonzero(np.abs(x) >= level)
@@ -485,6 +494,11 @@ def heel_check(case: int = 1, H: float = 0.625, heels=(0.0,), dx: float | None =
         hi = min(math.radians(20.0), 0.95 * float(np.max(reached)))
         lo = 2.0 * abs(heel) if heel else math.radians(0.1)
         row["fit"] = fit_growth_rate(t, roll, lo=lo, hi=hi) if hi > lo else None
+        if heel != 0.0:
+            for tag, x in free.items():
+                ok = np.isfinite(x)
+                f = fit_growth_rate(t[ok], x[ok], lo=lo, hi=hi) if hi > lo else None
+                row[f"rate_free{tag}"] = None if f is None else f["rate"]
         if h.GM > 0:
             zc = zero_crossings(t, roll)
             row["zero_crossings"] = zc.tolist()

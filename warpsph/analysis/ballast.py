@@ -227,23 +227,28 @@ def lowest_hull_point(y_cog, roll, H: float, beam: float, depth: float) -> np.nd
     return np.min(lows, axis=0)
 
 
-def free_roll(case: int, H: float, heel0: float, times, inertia: float, *, params: dict | None = None,
-              rho0: float = 1000.0, g: float = 9.81) -> np.ndarray:
+def _signed_gz_table(case, H, p, rho0):
+    table = np.radians(np.linspace(-80.0, 80.0, 321))
+    # righting_lever is positive when it rights on either side; the moment's sign follows the heel
+    return table, righting_lever(case, H, table, params=p, rho0=rho0) * np.sign(table)
+
+
+def free_roll(case: int, H: float, heel0: float, times, inertia: float, *, damping: float = 0.0,
+              params: dict | None = None, rho0: float = 1000.0, g: float = 9.81) -> np.ndarray:
     """Roll (rad) at ``times`` of the hull released at rest from ``heel0`` (rad) and moved by its static
-    moment only: I theta'' = -Delta g GZ(theta) (:func:`righting_lever`, ballast water level), no
-    damping, no sway or heave; ``inertia`` (kg m^2 per metre) the roll inertia, added inertia included.
-    Stops following (NaN) past 80 deg."""
+    moment: I theta'' + c theta' = -Delta g GZ(theta) (:func:`righting_lever`, ballast water level),
+    no sway or heave; ``inertia`` I (kg m^2 per metre) the roll inertia, added inertia included;
+    ``damping`` c (N m s per metre) a linear roll damping. Stops following (NaN) past 80 deg."""
     from scipy.integrate import solve_ivp
 
     from ..scenes.ballast import reference_params, ship_mass
 
     p = params if params is not None and "hull" in params and "numerics" in params else reference_params(params)
     mass = ship_mass(case, p, rho0)["total"]
-    table = np.radians(np.linspace(-80.0, 80.0, 321))
-    gz = righting_lever(case, H, table, params=p, rho0=rho0)
+    table, gz = _signed_gz_table(case, H, p, rho0)
 
     def rhs(_t, y):
-        return [y[1], -mass * g * np.interp(y[0], table, gz) / inertia]
+        return [y[1], (-mass * g * np.interp(y[0], table, gz) - damping * y[1]) / inertia]
 
     t = np.asarray(times, dtype=float)
     out = np.full(len(t), np.nan)
@@ -252,3 +257,42 @@ def free_roll(case: int, H: float, heel0: float, times, inertia: float, *, param
     sol = solve_ivp(rhs, (t[0], t[-1]), [heel0, 0.0], t_eval=t, events=far, rtol=1e-9, atol=1e-12, max_step=0.01)
     out[:len(sol.t)] = sol.y[0]
     return out
+
+
+def roll_hydrodynamics(case: int, H: float, times, roll, inertia: float, *, t_min: float = 0.3,
+                       max_roll: float = math.radians(20.0), params: dict | None = None, rho0: float = 1000.0,
+                       g: float = 9.81, window: int = 15) -> dict:
+    """Added inertia, damping and a steady moment of the fluid from a roll record, by least squares.
+
+    The body obeys I theta'' = M_fluid; the model is M_fluid = -Delta g GZ(theta) - I_a theta'' -
+    c theta' + M_b (the static moment of :func:`righting_lever`, then the water's inertia, a linear
+    damping and a steady moment). theta' and theta'' are Savitzky-Golay derivatives (``window``
+    points, cubic) of the record from ``t_min`` until abs(roll) first exceeds ``max_roll``. Returns
+    {"added_inertia" (kg m^2/m), "damping" (N m s/m), "moment" (N m/m), "residual" (rms over the rms of
+    the fitted quantity), "t0", "t1"}. Well posed for an oscillation; for a pure exponential theta,
+    theta' and theta'' are proportional and the three terms cannot be told apart.
+    """
+    from scipy.signal import savgol_filter
+
+    from ..scenes.ballast import reference_params, ship_mass
+
+    p = params if params is not None and "hull" in params and "numerics" in params else reference_params(params)
+    t = np.asarray(times, dtype=float)
+    r = np.asarray(roll, dtype=float)
+    dt = float(t[1] - t[0])
+    th = savgol_filter(r, window, 3)
+    om = savgol_filter(r, window, 3, deriv=1, delta=dt)
+    al = savgol_filter(r, window, 3, deriv=2, delta=dt)
+    table, gz = _signed_gz_table(case, H, p, rho0)
+    static = -ship_mass(case, p, rho0)["total"] * g * np.interp(th, table, gz)
+    over = np.flatnonzero((t >= t_min) & (np.abs(r) > max_roll))
+    sel = (t >= t_min) & (t < (t[over[0]] if len(over) else np.inf))
+    if sel.sum() < 10:
+        raise ValueError(f"the record holds fewer than 10 outputs after t_min={t_min} s below max_roll")
+    A = np.stack([-al[sel], -om[sel], np.ones(int(sel.sum()))], axis=1)
+    y = inertia * al[sel] - static[sel]
+    (ia, c, mb), *_ = np.linalg.lstsq(A, y, rcond=None)
+    res = y - A @ np.array([ia, c, mb])
+    return {"added_inertia": float(ia), "damping": float(c), "moment": float(mb),
+            "residual": float(np.sqrt(np.mean(res ** 2)) / np.sqrt(np.mean(y ** 2))),
+            "t0": float(t[sel][0]), "t1": float(t[sel][-1])}
