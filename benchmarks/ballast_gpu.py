@@ -159,6 +159,13 @@ def main(argv=None):
         with open(os.path.join(a.out, "heel_check.json"), "w") as f:
             json.dump(rows, f, indent=2, default=float)
         print(heel_table(rows))
+        from warpsph.sweeps_ballast import plot_heel_check
+
+        extra = f"; dashed: I + {rows[0]['added_inertia']:.1f} + {a.extra_inertia:g} kg m^2, c = {a.damping:g} N m s" \
+            if (a.extra_inertia or a.damping) else ""
+        plot_heel_check(rows, os.path.join(a.out, "heel_check"), os.path.join(a.out, "heel_check.png"),
+                        title=f"case {a.heel_case}, H = {a.heel_H:g} m, calm water, dx = {a.dx:g} m, {rows[0]['device']}\n"
+                              f"dotted: hydrostatic free roll with I{extra}")
         return 0
     flume_params = {k: v for k, v in (("length", a.flume_length), ("damping_length", a.flume_damping_length))
                     if v is not None}

@@ -437,7 +437,7 @@ def heel_check(case: int = 1, H: float = 0.625, heels=(0.0,), dx: float | None =
             series = {k: np.asarray(data[k]) for k in data.dtype.names}
             t = series["t"]
             stats = {"particles": scene.n_particles, "steps": int(series["steps"][-1]), "wall_seconds": None,
-                     "device": "(series reused)"}
+                     "device": f"{device} (series reused)"}
             capsized_at = capsize_time(t, series["roll"])
         else:
             res = ws.run(scene, t_end=t_end, device=device, output_dt=output_dt, csv=csv, **run_kwargs)
@@ -509,3 +509,39 @@ def heel_check(case: int = 1, H: float = 0.625, heels=(0.0,), dx: float | None =
         if echo:
             echo(row)
     return rows
+
+
+def plot_heel_check(rows: list[dict], series_dir: str, path, *, title: str = "") -> str:
+    """abs(roll) (deg, log scale) of each heel-check run from its series CSV, with the free roll of
+    the hydrostatic moment (dotted: I; dashed: I + added inertia + extra, with damping, when given)."""
+    from .analysis.ballast import free_roll
+    from .scenes.ballast import reference_params, resolve_walls
+
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(7.0, 3.8))
+    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for k, r in enumerate(rows):
+        data = np.genfromtxt(os.path.join(series_dir, f"heel{r['heel_deg']:g}deg.csv"), delimiter=",", names=True,
+                             deletechars="")
+        t, roll = data["t"], data["roll"]
+        c = colors[k % len(colors)]
+        ax.semilogy(t, np.degrees(np.abs(roll)) + 1e-4, color=c, lw=1.2, label=f"SPH, heel {r['heel_deg']:g} deg")
+        if r["heel_deg"]:
+            p, _ = resolve_walls(reference_params(), r["dx"], 1.3 * r["dx"])
+            h0 = math.radians(r["heel_deg"])
+            ax.semilogy(t, np.degrees(np.abs(free_roll(r["case"], r["H"], h0, t, r["inertia"], params=p))),
+                        color=c, ls=":", lw=1.0)
+            if r.get("extra_inertia") or r.get("damping"):
+                x = free_roll(r["case"], r["H"], h0, t, r["inertia"] + r["added_inertia"] + r["extra_inertia"],
+                              damping=r["damping"], params=p)
+                ax.semilogy(t, np.degrees(np.abs(x)), color=c, ls="--", lw=1.0)
+    ax.set_ylim(1e-2, 100)
+    ax.set_xlabel("t (s)")
+    ax.set_ylabel("abs(roll) (deg)")
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=7, loc="lower right")
+    ax.set_title(title or "dotted: hydrostatic free roll with I; dashed: with added inertia and damping", fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=130)
+    plt.close(fig)
+    return str(path)
