@@ -130,8 +130,11 @@ def test_growth_fit_and_free_roll_against_closed_forms():
     # theta0 cosh(lambda t) for GM < 0 and theta0 cos(omega t) for GM > 0
     h = hydrostatics(1, 0.625)
     lam = instability_rate(h, 32.55)
-    th = free_roll(1, 0.625, 1e-4, t[:101], 32.55)
-    assert np.allclose(th, 1e-4 * np.cosh(lam * t[:101]), rtol=2e-3)
+    for start in (1e-4, -1e-4):
+        th = free_roll(1, 0.625, start, t[:101], 32.55)
+        assert np.allclose(th, start * np.cosh(lam * t[:101]), rtol=2e-3)
     h = hydrostatics(1, 0.25)
     th = free_roll(1, 0.25, 1e-4, t, 32.55)
-    assert zero_crossings(t, th)[0] == pytest.approx(0.25 * roll_period(h, 32.55), rel=2e-3)
+    period = roll_period(h, 32.55)
+    assert np.allclose(zero_crossings(t, th)[:4], period * (0.25 + 0.5 * np.arange(4)), rtol=2e-3)
+    assert np.nanmax(np.abs(th)) <= 1e-4 * (1 + 1e-6)
