@@ -234,7 +234,7 @@ def _heeled_sea(b: SceneBuilder, p: dict, cog, heel: float, H: float, flap_moves
     average) and pairs 3/4 dx apart. It starts an acoustic transient that shakes the hull for about
     0.3 s (vertical load 0.9 to 1.4 times the weight at dx = 0.04 m; a gap of dx/2 gave 2.1 times,
     and no gap, pairs dx/2 apart, 1.3 times); the fluid moment about G at t = 0 is the hydrostatic
-    one within 12 % at dx = 0.04 m (docs/validation/ballast.md).
+    one within 12 % at dx = 0.04 m and 4 % at dx = 0.02 m (docs/validation/ballast.md).
     """
     hull = p["hull"]
     dx = b.dx
