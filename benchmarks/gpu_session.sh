@@ -34,7 +34,7 @@ if [ "${SMOKE:-0}" = 1 ]; then
   BA="--dx 0.04 --t-end 0.2 --Hs 0.5 --cases 2 --flume-t-end 0 --time-budget 30"
   SW="--dx 0.01 --omega 8:10:1 --periods 2 --batch 2 --budget-s 60"; TM="--dx 0.01 --periods 2"
   SR="--dx 0.01 --omega 1:3:1 --periods 2 --batch 2 --budget-s 60"
-  FL="--dx 0.04 --flume-t-end 0.3"; HC="--dx 0.04 --heel-t-end 0.3"
+  FL="--dx 0.04 --flume-t-end 0.3"; HC="--dx 0.04 --heels 0,2 --heel-t-end 0.3"; HK="--dx 0.04 --heel-t-end 0.3"
   B1="--dx 0.04 --t-end 0.2 --Hs 0.25 --flume-t-end 0 --time-budget 60"
   B2="--dx 0.04 --t-end 0.2 --Hs 0.625 --flume-t-end 0 --time-budget 60"
 else
@@ -43,7 +43,7 @@ else
   BA="--dx 0.01 --t-end 10 --time-budget 140"
   SW="--dx 0.002 --batch 10 --budget-s 330"; TM="--dx 0.002"
   SR="--dx 0.002 --omega 1:5:0.25 --batch 10 --budget-s 200"
-  FL="--dx 0.01 --flume-t-end 8"; HC="--dx 0.01 --heel-t-end 4"
+  FL="--dx 0.01 --flume-t-end 8"; HC="--dx 0.01 --heels 0,1,2,3,5 --heel-t-end 4"; HK="--dx 0.01 --heel-t-end 4"
   B1="--dx 0.01 --t-end 10 --Hs 0.25,0.375 --flume-t-end 0 --time-budget 290"
   B2="--dx 0.01 --t-end 10 --Hs 0.5,0.625 --flume-t-end 0 --time-budget 290"
 fi
@@ -62,7 +62,8 @@ elif [ "$part" = c ]; then
   run sloshing_sweep 420 python3 benchmarks/sloshing_gpu.py --device "$dev" $SW --skip timing,convergence --out "$out/res/sloshing_sweep"
 elif [ "$part" = d ]; then
   run flume 70 python3 benchmarks/ballast_gpu.py --device "$dev" --flume-only $FL --out "$out/res/flume"
-  run heel_check 60 python3 benchmarks/ballast_gpu.py --device "$dev" --heel-check $HC --out "$out/res/heel"
+  run heel_check 120 python3 benchmarks/ballast_gpu.py --device "$dev" --heel-check $HC --out "$out/res/heel"
+  run heel_control 45 python3 benchmarks/ballast_gpu.py --device "$dev" --heel-check --heel-H 0.25 --heels 3 $HK --out "$out/res/heel_control"
   run ballast_low 340 python3 benchmarks/ballast_gpu.py --device "$dev" --jobs 1 $B1 --out "$out/res/ballast_low"
 elif [ "$part" = e ]; then
   run ballast_high 340 python3 benchmarks/ballast_gpu.py --device "$dev" --jobs 1 $B2 --out "$out/res/ballast_high"
