@@ -82,13 +82,21 @@ def heel_table(rows) -> str:
     def f2(v):
         return "-" if v is None else f"{v:.2f}"
 
+    def run_end(r):
+        st = r.get("stopped")
+        if not st:
+            return f"to {r['t_end']:.2f} s"
+        # the reason's first clause names the check; the rest (particle, fix) is in the JSON
+        why = st.get("what") or st["reason"].split(";")[0]
+        return f"stopped at t = {st['t']:.2f} s, {why}"
+
     extra = bool(rows) and bool(rows[0].get("extra_inertia") or rows[0].get("damping"))
     out = ["| heel (deg) | M(t=0) SPH / hydrostatic (N m) | t to 2x heel (s): SPH / I / I+Ia"
            + (" / I+Ia+extra with damping" if extra else "") + " | t to 4x heel (s), same | fitted rate (1/s), same | window (s) | "
            "abs(roll) in window (deg) | lambda: I / I+Ia (1/s) | grounded at (s) | first upright (s): SPH / I / I+Ia"
            + (" / I+Ia+extra with damping" if extra else "") + " | period (s): SPH / I / I+Ia | regression: "
-           "added inertia (kg m^2), damping (N m s), steady moment (N m) |",
-           "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+           "added inertia (kg m^2), damping (N m s), steady moment (N m) | run |",
+           "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     tags = ("", "_added") + (("_extra",) if extra else ())
     for r in rows:
         fit = r["fit"]
@@ -109,7 +117,7 @@ def heel_table(rows) -> str:
         out.append(
             f"| {r['heel_deg']:g} | {r['moment0']:.2f} / {r['hydrostatic_moment0']:.2f} | {t2 if heeled else '-'} | "
             f"{t4 if heeled else '-'} | {rate} | {window} | {span} | {r['lambda']:.2f} / {r['lambda_added']:.2f} | "
-            f"{f2(r['t_ground'])} | {up if stable else '-'} | {per if stable else '-'} | {reg} |")
+            f"{f2(r['t_ground'])} | {up if stable else '-'} | {per if stable else '-'} | {reg} | {run_end(r)} |")
     return "\n".join(out)
 
 
@@ -150,7 +158,7 @@ def main(argv=None):
         os.makedirs(a.out, exist_ok=True)
         heels = [math.radians(float(d)) for d in a.heels.split(",")]
         keys = ("heel_deg", "moment0", "hydrostatic_moment0", "t_2x", "t_2x_predicted", "t_2x_predicted_added",
-                "max_abs_roll_deg", "t_ground", "wall_seconds")
+                "max_abs_roll_deg", "t_ground", "wall_seconds", "stopped")
         rows = heel_check(a.heel_case, a.heel_H, heels, a.dx, a.device, t_end=a.heel_t_end,
                           series_dir=os.path.join(a.out, "heel_check"), reuse=a.reuse, extra_inertia=a.extra_inertia,
                           damping=a.damping,

@@ -138,3 +138,29 @@ def test_growth_fit_and_free_roll_against_closed_forms():
     period = roll_period(h, 32.55)
     assert np.allclose(zero_crossings(t, th)[:4], period * (0.25 + 0.5 * np.arange(4)), rtol=2e-3)
     assert np.nanmax(np.abs(th)) <= 1e-4 * (1 + 1e-6)
+
+
+def test_heel_check_keeps_a_run_that_stops(tmp_path):
+    # A run that fails a health check keeps its output (the standard for unstable runs): here a
+    # compression bound of 1.5 % that the heeled start's acoustic transient passes (1.7 % at 0.04 s
+    # at dx = 0.04 m, against 0.5 % hydrostatic at t = 0) stops it, and the heel check analyses the
+    # part it reached instead of raising; reusing the saved series gives the same row.
+    from warpsph.sweeps_ballast import heel_check
+
+    kw = dict(t_end=0.1, output_dt=0.01, series_dir=str(tmp_path))
+    live = heel_check(1, 0.625, [math.radians(5.0)], DX, "cpu", max_density_error=0.015, **kw)[0]
+    st = live["stopped"]
+    assert st is not None and st["what"] == "density"
+    assert 0.0 < st["t"] < 0.1 and live["t_end"] == pytest.approx(st["t"])
+    series = np.genfromtxt(tmp_path / "heel5deg.csv", delimiter=",", names=True, deletechars="")
+    # the series runs to the failing output, whose compression is past the bound, and none before it is
+    assert series["t"][-1] == pytest.approx(st["t"])
+    assert series["max_compression"][-1] > 0.015 >= series["max_compression"][:-1].max()
+    again = heel_check(1, 0.625, [math.radians(5.0)], DX, "cpu", reuse=True, **kw)[0]
+    assert again["stopped"] == st
+    for k in ("moment0", "max_abs_roll_deg", "t_end", "steps"):
+        assert again[k] == live[k]
+    # without the note, a reused series that ends early is still marked stopped
+    (tmp_path / "heel5deg.stopped.json").unlink()
+    bare = heel_check(1, 0.625, [math.radians(5.0)], DX, "cpu", reuse=True, **kw)[0]
+    assert bare["stopped"]["t"] == pytest.approx(st["t"]) and "reason not saved" in bare["stopped"]["reason"]

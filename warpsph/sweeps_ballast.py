@@ -418,6 +418,12 @@ def heel_check(case: int = 1, H: float = 0.625, heels=(0.0,), dx: float | None =
     (N m s per metre): e.g. those a GM > 0 control measured. ``regression``: the added inertia,
     damping and steady moment of :func:`warpsph.analysis.ballast.roll_hydrodynamics` from the record
     (meaningful for an oscillating, GM > 0 hull).
+
+    A run that stops on a health check (:class:`warpsph.SimulationError`) keeps its output: the row
+    analyses the partial result up to the stop, and ``row["stopped"]`` is ``{"t", "step", "what",
+    "reason"}`` (None for a run that reached ``t_end``); the note is also saved beside the series as
+    ``heel<D>deg.stopped.json`` for ``reuse``, which marks a series without that note but ending
+    before ``t_end`` as stopped for an unknown reason.
     """
     import warpsph as ws
     from .analysis.ballast import (added_roll_inertia, capsize_time, fit_growth_rate, free_roll, hydrostatics,
@@ -432,15 +438,38 @@ def heel_check(case: int = 1, H: float = 0.625, heels=(0.0,), dx: float | None =
         scene = ws.scenes.ballast_ship(case=case, H=H, dx=dx, heel=heel, flap=flap, **(scene_kwargs or {}))
         p = scene.params["reference"]
         csv = os.path.join(series_dir, f"heel{math.degrees(heel):g}deg.csv") if series_dir else None
+        stop_json = csv[:-4] + ".stopped.json" if csv else None
+        stopped = None
         if reuse and csv and os.path.exists(csv):
             data = np.genfromtxt(csv, delimiter=",", names=True, deletechars="")
-            series = {k: np.asarray(data[k]) for k in data.dtype.names}
+            series = {k: np.atleast_1d(np.asarray(data[k])) for k in data.dtype.names}
             t = series["t"]
             stats = {"particles": scene.n_particles, "steps": int(series["steps"][-1]), "wall_seconds": None,
                      "device": f"{device} (series reused)"}
             capsized_at = capsize_time(t, series["roll"])
+            if os.path.exists(stop_json):
+                with open(stop_json) as f:
+                    stopped = json.load(f)
+            elif t[-1] < t_end - 0.5 * output_dt:
+                # a series cut short is a run that stopped; the reason went to the run's log only
+                stopped = {"t": float(t[-1]), "step": int(series["steps"][-1]), "what": "",
+                           "reason": f"the series ends before t_end = {t_end:g} s (reason not saved with it)"}
         else:
-            res = ws.run(scene, t_end=t_end, device=device, output_dt=output_dt, csv=csv, **run_kwargs)
+            try:
+                res = ws.run(scene, t_end=t_end, device=device, output_dt=output_dt, csv=csv, **run_kwargs)
+            except ws.SimulationError as err:
+                # a run that went unstable keeps its output: analyse what it reached, say where it stopped
+                if err.result is None or len(err.result.times) < 2:
+                    raise
+                res = err.result
+                stopped = {"t": float(err.time if err.time is not None else res.times[-1]),
+                           "step": err.step, "what": err.what, "reason": str(err)}
+                if stop_json:
+                    with open(stop_json, "w") as f:
+                        json.dump(stopped, f, indent=2)
+            else:
+                if stop_json and os.path.exists(stop_json):
+                    os.remove(stop_json)  # a stale note of an earlier run of the same heel
             series, t, stats, capsized_at = res.series, res.times, res.stats, res.capsized_at
         roll = series["roll"]
         h = hydrostatics(case, H, params=p, rho0=scene.rho0)
@@ -460,7 +489,7 @@ def heel_check(case: int = 1, H: float = 0.625, heels=(0.0,), dx: float | None =
                "max_abs_roll_deg": float(np.degrees(np.max(np.abs(roll)))), "final_roll_deg": float(np.degrees(roll[-1])),
                "t_ground": t_ground, "roll_at_ground_deg": float(np.degrees(roll[grounded[0]])) if len(grounded) else None,
                "capsized_at": capsized_at, "particles": stats["particles"], "steps": stats["steps"],
-               "wall_seconds": stats["wall_seconds"], "device": stats["device"]}
+               "wall_seconds": stats["wall_seconds"], "device": stats["device"], "stopped": stopped}
         row["extra_inertia"] = extra_inertia
         row["damping"] = damping
         try:
