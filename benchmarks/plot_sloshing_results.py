@@ -1,10 +1,10 @@
 """The sloshing figures and tables of docs/validation/sloshing.md from saved GPU results.
 
     python benchmarks/plot_sloshing_results.py --results docs/results/gpu_h100_2026-12-13 \\
-        --out docs/figures/sloshing_gpu
+        --rerun docs/results/gpu_h200_second_2026-12-13/sloshing_resonance/sweep.csv --out docs/figures/sloshing_gpu
 
-Reads RESULTS/sloshing_sweep/sweep.csv (the dx = 0.002 sweep, batched), RESULTS/sloshing_resonance/
-sweep.csv if it exists (a rerun of some frequencies; its rows replace the sweep's), the solo runs
+Reads RESULTS/sloshing_sweep/sweep.csv (the dx = 0.002 sweep, batched), --rerun CSV files (reruns of
+some frequencies, e.g. with each batch member's own health counts; their rows replace the sweep's), the solo runs
 RESULTS/sloshing_conv/series/conv_omega*_dx*.csv and RESULTS/sloshing_timing/timing.json, overlays
 the earlier H200 sweep (plain Adami walls) and the CPU dx = 0.006 sweep, writes the figures
 OUT_*.png and prints the markdown tables (sweep; convergence; batch against solo).
@@ -48,14 +48,13 @@ def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--results", required=True)
     p.add_argument("--out", required=True, help="figure path prefix")
+    p.add_argument("--rerun", nargs="*", default=[], help="sweep CSVs whose rows replace the sweep's")
     p.add_argument("--old-gpu", default="docs/results/gpu_h200_2026-12-13/sloshing_sweep/sweep.csv")
     p.add_argument("--cpu", default="docs/results/sloshing_cpu_dx0.006.csv")
     a = p.parse_args(argv)
     R = a.results
     paths = [os.path.join(R, "sloshing_sweep", "sweep.csv")]
-    res_csv = os.path.join(R, "sloshing_resonance", "sweep.csv")
-    if os.path.exists(res_csv):
-        paths.append(res_csv)
+    paths.extend(a.rerun)
     gpu = merged(paths)
     extra = {}
     if os.path.exists(a.old_gpu):
