@@ -58,6 +58,11 @@ def main(argv=None):
     r = ws.run(sc, a.periods * P["period"], device="cpu", health="count", writers=[loc])
     print("wall check (tank-frame wall positions against t = 0, m):", loc.err)
     print("health:", r.stats["health"])
+    from warpsph.analysis import fit_moment
+
+    f1 = fit_moment(r.times, r.series["moment"], a.omega, harmonics=1)
+    print(f"A1 = {f1.amplitude:.4f} N m, alpha1 = {math.degrees(f1.phase_lag):.2f} deg, "
+          f"max compression {float(np.max(r.series['max_compression'])):.4f}")
     print("t  roll(deg)  x_tank  y_tank  compression  inside_wall")
     for h in loc.hits:
         print("%.3f %6.1f %.4f %.4f %.3f %s" % h)
