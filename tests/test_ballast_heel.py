@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 
 import warpsph as ws
-from warpsph.analysis.ballast import _area_centroid, _box, _clip_below, _level_for_area, hydrostatics, roll_period
+from warpsph.analysis.ballast import hydrostatics, roll_period
+from warpsph.analysis.polygons import area_centroid, box, clip_below, level_for_area
 from warpsph.scenes.ballast import _to_hull_frame, box_distance
 
 DX = 0.04
@@ -47,8 +48,8 @@ def test_heeled_layout_keeps_off_the_walls_and_levels_the_ballast():
     # (to within half a particle: the tank's lattice is cut by a level line)
     assert scene.fluid_mass[inside].sum() == pytest.approx(1000.0 * area, abs=0.5 * scene.fluid_mass[inside].max())
     c, s = math.cos(heel), math.sin(heel)
-    poly = np.asarray(cog) + _box(x0, x1, y0 - H, y1 - H) @ np.array([[c, -s], [s, c]]).T
-    _, centroid = _area_centroid(_clip_below(poly, _level_for_area(poly, area)))
+    poly = np.asarray(cog) + box(x0, x1, y0 - H, y1 - H) @ np.array([[c, -s], [s, c]]).T
+    _, centroid = area_centroid(clip_below(poly, level_for_area(poly, area)))
     assert np.allclose(fx[inside].mean(axis=0), centroid, atol=0.3 * DX)
     # the hull floats at Archimedes' height for its heel: a wall-sided section keeps its immersed
     # area when turned about the waterline's centre, so turned about G, G must sink by (H - T)(1 - cos)

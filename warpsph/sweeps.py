@@ -165,13 +165,14 @@ def run_sloshing(omega: float, dx: float, device: str = "cpu", *, periods: float
 
 def run_sloshing_batch(omegas, dx: float, device: str = "cpu", *, periods: float = 5.0, skip_periods: float = 1.0,
                        samples_per_period: int = 40, scene_kwargs: dict | None = None,
-                       **run_kwargs) -> list[SloshingRun]:
+                       series_dir: str | None = None, **run_kwargs) -> list[SloshingRun]:
     """Several frequencies as one batched run (:mod:`warpsph.batch`): one set of launches per step.
 
     The members share the solver's constants, so they take one speed of sound, the largest that
     any of them would choose alone (unless ``scene_kwargs`` gives ``c0``), and one time step; each
     runs ``periods`` of its own period and is fitted as in :func:`run_sloshing`. The output
-    interval is that of the fastest member. ``health_failures`` counts the member's own failed
+    interval is that of the fastest member; ``series_dir``: each member's series as
+    ``omega_<value>.csv`` there. ``health_failures`` counts the member's own failed
     checks (its particles; a collapse of the shared time step counts for every member) and
     ``max_density_error`` is its largest compression at the outputs.
     """
@@ -194,6 +195,10 @@ def run_sloshing_batch(omegas, dx: float, device: str = "cpu", *, periods: float
     seconds = time.perf_counter() - start
     runs = []
     for w, scene, res in zip(omegas, scenes, results):
+        if series_dir:
+            from .io.csv import write_series
+
+            write_series(os.path.join(series_dir, f"omega_{w:g}.csv"), res.series)
         fit1 = fit_moment(res.times, res.series["moment"], w, skip_periods=skip_periods, harmonics=1)
         fit2 = fit_moment(res.times, res.series["moment"], w, skip_periods=skip_periods, harmonics=2)
         row = {"omega": w, "omega_over_natural": w / scene.params["natural_omega"], "dx": float(dx),
@@ -298,11 +303,7 @@ def sloshing(omegas, dx: float = 0.002, device: str = "cpu", *, periods: float =
                     skipped.extend(group)
                     continue
                 kw = {k: v for k, v in job_args(group[0]).items() if k not in ("omega", "series_csv")}
-                for run in run_sloshing_batch(group, **kw):
-                    if series_dir:  # a batch streams one CSV for all members: keep each member's own
-                        np.savetxt(os.path.join(series_dir, f"omega_{run.row['omega']:g}.csv"),
-                                   np.column_stack([run.times, run.roll, run.moment]), delimiter=",",
-                                   header="t,roll,moment", comments="", fmt="%.9g")
+                for run in run_sloshing_batch(group, series_dir=series_dir, **kw):
                     done(run)
         elif executor is None:
             for k in order:

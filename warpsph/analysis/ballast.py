@@ -17,6 +17,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .polygons import area_centroid, box, clip_below, level_for_area
+
 
 @dataclass
 class Hydrostatics:
@@ -62,54 +64,6 @@ def hydrostatics(case: int, H: float, *, params: dict | None = None, rho0: float
                         FSC=fsc, GM_solid=KB + BM - KG, GM=KB + BM - KG - fsc)
 
 
-# -- polygons (convex, counter-clockwise) ------------------------------------------------------------
-def _clip_below(poly: np.ndarray, level: float) -> np.ndarray:
-    """The part of a convex polygon with y <= level (Sutherland-Hodgman against one line)."""
-    out = []
-    n = len(poly)
-    for i in range(n):
-        a, b = poly[i], poly[(i + 1) % n]
-        ina, inb = a[1] <= level, b[1] <= level
-        if ina:
-            out.append(a)
-        if ina != inb:
-            s = (level - a[1]) / (b[1] - a[1])
-            out.append(a + s * (b - a))
-    return np.array(out) if out else np.zeros((0, 2))
-
-
-def _area_centroid(poly: np.ndarray):
-    if len(poly) < 3:
-        return 0.0, np.zeros(2)
-    x, y = poly[:, 0], poly[:, 1]
-    xs, ys = np.roll(x, -1), np.roll(y, -1)
-    cross = x * ys - xs * y
-    a = 0.5 * cross.sum()
-    if abs(a) < 1e-300:
-        return 0.0, poly.mean(axis=0)
-    cx = ((x + xs) * cross).sum() / (6 * a)
-    cy = ((y + ys) * cross).sum() / (6 * a)
-    return a, np.array([cx, cy])
-
-
-def _level_for_area(poly: np.ndarray, area: float) -> float:
-    lo, hi = poly[:, 1].min(), poly[:, 1].max()
-    full, _ = _area_centroid(poly)
-    if area >= full:
-        return hi
-    for _ in range(100):
-        mid = 0.5 * (lo + hi)
-        if _area_centroid(_clip_below(poly, mid))[0] < area:
-            lo = mid
-        else:
-            hi = mid
-    return 0.5 * (lo + hi)
-
-
-def _box(x0, x1, y0, y1):
-    return np.array([[x0, y0], [x1, y0], [x1, y1], [x0, y1]], dtype=float)
-
-
 def righting_lever(case: int, H: float, angles, *, params: dict | None = None, rho0: float = 1000.0,
                    frozen: bool = False) -> np.ndarray:
     """GZ (m) at each heel angle (rad, CCW): the static righting moment over (mass g), positive righting.
@@ -124,24 +78,24 @@ def righting_lever(case: int, H: float, angles, *, params: dict | None = None, r
     m = ship_mass(case, p, rho0)
     tanks = ballast_tanks(case, p)
     B, D = p["hull"]["beam"], p["hull"]["depth"]
-    hull = _box(-0.5 * B, 0.5 * B, -H, D - H)  # about G
+    hull = box(-0.5 * B, 0.5 * B, -H, D - H)  # about G
     depth = tanks["water_depth"]
     gz = []
     for th in np.atleast_1d(np.asarray(angles, dtype=float)):
         c, s = math.cos(th), math.sin(th)
         rot = np.array([[c, -s], [s, c]])
         poly = hull @ rot.T
-        level = _level_for_area(poly, m["total"] / rho0)
-        _, cb = _area_centroid(_clip_below(poly, level))
+        level = level_for_area(poly, m["total"] / rho0)
+        _, cb = area_centroid(clip_below(poly, level))
         moment = m["total"] * cb[0]  # buoyancy (mass units x g) at B, about G
         for (x0, x1, y0, y1) in tanks["tanks"]:
-            tank = _box(x0, x1, y0 - H, y1 - H) @ rot.T
+            tank = box(x0, x1, y0 - H, y1 - H) @ rot.T
             area = (x1 - x0) * depth
             if frozen:
-                water = _box(x0, x1, y0 - H, y0 - H + depth) @ rot.T
+                water = box(x0, x1, y0 - H, y0 - H + depth) @ rot.T
             else:
-                water = _clip_below(tank, _level_for_area(tank, area))
-            _, cw = _area_centroid(water)
+                water = clip_below(tank, level_for_area(tank, area))
+            _, cw = area_centroid(water)
             moment -= rho0 * area * cw[0]
         # CCW heel: a righting moment is clockwise (negative); GZ > 0 rights the ship
         gz.append(-moment / m["total"] * (1.0 if th >= 0 else -1.0))

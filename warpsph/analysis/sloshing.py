@@ -15,6 +15,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .polygons import area_centroid, box, clip_below, level_for_area
+
 
 @dataclass
 class MomentFit:
@@ -195,46 +197,13 @@ def tilted_liquid(theta: float, *, length: float, fill: float, height: float = m
     if not abs(theta) < 0.5 * math.pi:
         raise ValueError(f"theta={theta} must lie within (-pi/2, pi/2) rad")
     top = height if math.isfinite(height) else fill + length * (1.0 + abs(math.tan(theta)))
-    # tank frame: origin at the pivot, tank x in [-L/2, L/2], y in [d, d + H]
-    rect = np.array([[-0.5 * length, axis_below], [0.5 * length, axis_below],
-                     [0.5 * length, axis_below + top], [-0.5 * length, axis_below + top]])
-    c, s = math.cos(theta), math.sin(theta)
-    up = np.array([s, c])  # the lab's vertical in the tank frame
-    area_target = length * fill
-
-    def clip(level):
-        h = rect @ up - level
-        out = []
-        for i in range(4):
-            p, q = rect[i], rect[(i + 1) % 4]
-            hp, hq = h[i], h[(i + 1) % 4]
-            if hp <= 0:
-                out.append(p)
-            if hp * hq < 0:
-                out.append(p + (q - p) * (hp / (hp - hq)))
-        return np.array(out)
-
-    def area_centroid(poly):
-        if len(poly) < 3:
-            return 0.0, np.zeros(2)
-        x, y = poly[:, 0], poly[:, 1]
-        xn, yn = np.roll(x, -1), np.roll(y, -1)
-        cr = x * yn - xn * y
-        a = 0.5 * cr.sum()
-        return a, np.array([((x + xn) * cr).sum(), ((y + yn) * cr).sum()]) / (6.0 * a)
-
-    heights = rect @ up
-    lo, hi = heights.min(), heights.max()
-    if area_target >= length * top:
+    if length * fill >= length * top:
         raise ValueError("the liquid fills the tank")
-    for _ in range(200):
-        mid = 0.5 * (lo + hi)
-        if area_centroid(clip(mid))[0] < area_target:
-            lo = mid
-        else:
-            hi = mid
-    area, cen = area_centroid(clip(0.5 * (lo + hi)))
-    lab = np.array([c * cen[0] - s * cen[1], s * cen[0] + c * cen[1]])
+    # the tank (origin at the pivot, x in [-L/2, L/2], y in [d, d + H]) turned into the lab frame,
+    # where the free surface is level
+    c, s = math.cos(theta), math.sin(theta)
+    tank = box(-0.5 * length, 0.5 * length, axis_below, axis_below + top) @ np.array([[c, -s], [s, c]]).T
+    area, lab = area_centroid(clip_below(tank, level_for_area(tank, length * fill)))
     return lab, float(area)
 
 

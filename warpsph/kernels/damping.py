@@ -8,7 +8,7 @@ wave meets no sudden change of medium (which would reflect it).
 
 import warp as wp
 
-DT = wp.constant(1)
+from .params import DT
 
 
 @wp.func

@@ -9,13 +9,7 @@ runs (and is captured as a CUDA graph) without the host ever seeing dt.
 
 import warp as wp
 
-from .params import FluidParams, pressure_from_density, sound_speed
-
-T = wp.constant(0)
-DT = wp.constant(1)
-DT_NEXT = wp.constant(2)
-T_TARGET = wp.constant(3)
-DT_MIN = wp.constant(4)
+from .params import DT, DT_MIN, DT_NEXT, T, T_TARGET, FluidParams, pressure_from_density, sound_speed
 
 
 @wp.kernel

@@ -8,6 +8,8 @@ acceleration.
 
 import warp as wp
 
+from .params import T
+
 
 @wp.func
 def rotation_angle(t: float, amplitude: float, omega: float, phase: float, ramp_time: float):
@@ -49,7 +51,7 @@ def rotate_walls(
     """
     k = wp.tid()
     w = first + k
-    ang = rotation_angle(float(clock[0]), amplitude, omega, phase, ramp_time)
+    ang = rotation_angle(float(clock[T]), amplitude, omega, phase, ramp_time)
     th = ang[0]
     dth = ang[1]
     ddth = ang[2]

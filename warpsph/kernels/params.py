@@ -8,6 +8,15 @@ TAIT_EOS = wp.constant(1)
 FLUID = wp.constant(0)
 WALL = wp.constant(1)
 
+# slots of the solver's clock, a float64 device array read by every kernel that needs the time
+# (see kernels/integrate.py): t, dt of the step in progress, dt for the next step, output target
+# time, smallest stable dt since the last health check
+T = wp.constant(0)
+DT = wp.constant(1)
+DT_NEXT = wp.constant(2)
+T_TARGET = wp.constant(3)
+DT_MIN = wp.constant(4)
+
 
 @wp.struct
 class FluidParams:

@@ -16,7 +16,7 @@ run gives the same body motion bit for bit every time, on any device.
 
 import warp as wp
 
-DT = wp.constant(1)
+from .params import DT, T
 
 
 @wp.kernel
@@ -147,7 +147,7 @@ def kick_bodies(
     b = wp.tid()
     qd[b] = qd[b] + (wp.float64(0.5) * clock[DT]) * qdd[b]
     if capsize_time[b] < wp.float64(0.0) and wp.abs(q[b][2]) > wp.float64(0.5 * wp.pi):
-        capsize_time[b] = clock[0]
+        capsize_time[b] = clock[T]
 
 
 @wp.kernel

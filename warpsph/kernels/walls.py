@@ -13,7 +13,7 @@ away through the equation of state.
 import warp as wp
 
 from .fluid import cell_count, cell_query, pair_acceleration
-from .params import FLUID, FluidParams, density_from_pressure, pressure_from_density
+from .params import DT, FLUID, FluidParams, density_from_pressure, pressure_from_density
 from .smoothing import kernel_derivative, kernel_value
 
 
@@ -183,8 +183,7 @@ def dynamic_wall_state(
     """Advance the density of dynamic wall particles (never below rho0) and set their pressure."""
     k = wp.tid()
     w = n_fluid + k
-    # clock[1] is the step's dt (see kernels/integrate.py)
-    r = wp.max(rho_in[w] + float(clock[1]) * drho[w], prm.rho0)
+    r = wp.max(rho_in[w] + float(clock[DT]) * drho[w], prm.rho0)
     rho_out[w] = r
     rho_eval[w] = r
     p[w] = pressure_from_density(r, prm)

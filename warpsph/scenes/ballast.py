@@ -186,11 +186,11 @@ def _earth(poly: np.ndarray, cog, heel: float) -> np.ndarray:
 def heeled_cog_height(p: dict, H: float, heel: float, total_mass: float, depth: float, rho0: float = 1000.0) -> float:
     """Height (m) of G above the floor at which the hull, heeled by ``heel`` about G, displaces its
     total mass below the still-water level ``depth`` (Archimedes at the initial heel)."""
-    from ..analysis.ballast import _box, _level_for_area
+    from ..analysis.polygons import box, level_for_area
 
     hull = p["hull"]
-    poly = _earth(_box(-0.5 * hull["beam"], 0.5 * hull["beam"], -H, hull["depth"] - H), (0.0, 0.0), heel)
-    return depth - _level_for_area(poly, total_mass / rho0)
+    poly = _earth(box(-0.5 * hull["beam"], 0.5 * hull["beam"], -H, hull["depth"] - H), (0.0, 0.0), heel)
+    return depth - level_for_area(poly, total_mass / rho0)
 
 
 def _level_tank_water(b: SceneBuilder, tank, cog, heel: float, area: float, H: float) -> float:
@@ -200,7 +200,7 @@ def _level_tank_water(b: SceneBuilder, tank, cog, heel: float, area: float, H: f
     it the particles lowest in the earth frame are kept, as many as hold the tank's water volume to
     within half a particle: a level surface, stair-stepped at the particle scale.
     """
-    from ..analysis.ballast import _box, _level_for_area
+    from ..analysis.polygons import box, level_for_area
     from ..geometry import fluid_box
 
     x0, x1, y0, y1 = tank
@@ -213,7 +213,7 @@ def _level_tank_water(b: SceneBuilder, tank, cog, heel: float, area: float, H: f
         raise ValueError(f"ballast water of {area:.4g} m^2 does not fit a tank of {len(y)} particles")
     ys = np.sort(y)
     cut = ys[n - 1] + 0.5 * (ys[n] - ys[n - 1]) if n < len(ys) else ys[-1] + b.dx
-    level = _level_for_area(_earth(_box(x0, x1, y0 - H, y1 - H), cog, heel), area)
+    level = level_for_area(_earth(box(x0, x1, y0 - H, y1 - H), cog, heel), area)
     b.add_fluid_box(lo, hi, surface=level, rotation=(cog, heel), where=lambda x: x[:, 1] < cut)
     return float(b.rho0 * n * vol[0])
 
@@ -321,9 +321,9 @@ def ballast_ship(case: int = 1, H: float = 0.5, dx: float | None = None, *, heel
         _flume(b, p, hull_box=(xc - half, xc + half, keel), flap_moves=flap)
     else:
         cog = (xc, heeled_cog_height(p, H, heel, masses["total"], depth, b.rho0))
-        from ..analysis.ballast import _box
+        from ..analysis.polygons import box
 
-        outline = _earth(_box(-half, half, -H, hull["depth"] - H), cog, heel)
+        outline = _earth(box(-half, half, -H, hull["depth"] - H), cog, heel)
         if outline[:, 1].min() < 2 * dx:
             raise ValueError(f"heel={heel:.4g} rad puts the hull's bilge {outline[:, 1].min():.3f} m above the tank "
                              f"floor, less than 2 dx: use a smaller heel or more water (params tank.water_depth)")
