@@ -148,7 +148,7 @@ def test_device_kernels_follow_the_numpy_twins():
         prm = motion_params(motion, "cpu")
         for t in (0.2, 0.9, 2.1):
             clock = wp.array(np.array([t, 0, 0, 0, 0], np.float64), dtype=wp.float64, device="cpu")
-            wp.launch(mk.rotate_walls_driven, dim=1, inputs=[r0, 0, wp.vec3(0.0, 0.0, 0.0), prm, clock, out["x"],
+            wp.launch(mk.rotate_walls, dim=1, inputs=[r0, 0, wp.vec3(0.0, 0.0, 0.0), prm, clock, out["x"],
                                                               out["v"], out["ve"], out["a"]], device="cpu")
             th, dth, ddth = angle.evaluate(t)
             np.testing.assert_allclose(out["x"].numpy()[0, :2], [-np.sin(th), np.cos(th)], atol=2e-7)

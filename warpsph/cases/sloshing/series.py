@@ -1,14 +1,14 @@
 """The sloshing tank's own series: roll angle and the fluid's moment about the roll axis (eq. 16)
 under the names the sloshing analysis reads, for the tank's width as well as per metre of depth.
 
-The moment itself is summed by :class:`warpsph.features.moving_walls.component.PrescribedRotation` from the fluid's force on
+The moment itself is summed by :class:`warpsph.features.moving_walls.component.DrivenRotation` from the fluid's force on
 every wall particle (``solver.wall_force``); this component only names and scales it, so there is
 one place where eq. 16 is computed.
 """
 
 from __future__ import annotations
 
-from ...features.moving_walls.component import PrescribedRotation
+from ...features.moving_walls.component import DrivenRotation
 from ...sim.component import Component
 
 
@@ -33,7 +33,7 @@ class SloshingSeries(Component):
     def _rotation(self):
         if self._source is None:
             found = [c for c in self.solver.components
-                     if isinstance(c, PrescribedRotation) and c.name == self.rotation]
+                     if isinstance(c, DrivenRotation) and c.name == self.rotation]
             if not found:
                 raise ValueError(f"no prescribed rotation named {self.rotation!r} in the scene: declare "
                                  "warpsph.features.moving_walls.spec.prescribed_rotation(..., name=...) before this component")

@@ -9,8 +9,7 @@ import warp as wp
 
 from ...sim.component import Component
 from . import kernels as motion_kernels
-from .motion import Motion
-from .spec import rotation_angle
+from .motion import HARMONIC, Motion
 
 
 def _group(solver, group):
@@ -31,50 +30,6 @@ def motion_params(motion: Motion, device) -> motion_kernels.MotionParams:
     return m
 
 
-class PrescribedRotation(Component):
-    """Rotates one wall group rigidly about a pivot (see :func:`prescribed_rotation`)."""
-
-    @property
-    def moved_groups(self) -> list[str]:
-        return [self.group.name]
-
-    def __init__(self, solver, *, group, pivot, amplitude, omega, phase, ramp_time, name):
-        super().__init__(solver)
-        self._place(solver, group, pivot, name)
-        self.amplitude, self.omega, self.phase, self.ramp_time = amplitude, omega, phase, ramp_time
-        self.passes = [f"prescribed_rotation({group})"]
-
-    def _place(self, solver, group, pivot, name):
-        sc = solver.model.scene
-        g = _group(solver, group)
-        self.group = g
-        self.first = solver.model.n_fluid + g.start
-        self.pivot = np.array([pivot[0], pivot[1], 0.0])
-        r0 = sc.wall_x[g.start:g.start + g.count] - self.pivot
-        self.body_r = wp.array(r0.astype(np.float32), dtype=wp.vec3, device=solver.model.device)
-        """Offsets of the group's particles from the pivot at theta = 0 (m), shape (count,)."""
-        self.name = name
-
-    def kinematics(self, state):
-        s = self.solver
-        wp.launch(motion_kernels.rotate_walls, dim=self.group.count,
-                  inputs=[self.body_r, self.first, wp.vec3(*self.pivot.astype(np.float32)), self.amplitude,
-                          self.omega, self.phase, self.ramp_time, s.clock, state.x, state.v, s.v_eval, state.a],
-                  device=s.model.device)
-
-    def angle(self, t):
-        return rotation_angle(t, self.amplitude, self.omega, self.phase, self.ramp_time)[0]
-
-    def series(self, state) -> dict[str, float]:
-        s = self.solver
-        t = float(s.clock.numpy()[0])
-        g = self.group
-        f = s.wall_force.numpy()[g.start:g.start + g.count].astype(np.float64)
-        x = state.x.numpy()[self.first:self.first + g.count].astype(np.float64) - self.pivot
-        moment = float(np.sum(x[:, 0] * f[:, 1] - x[:, 1] * f[:, 0]))
-        return {f"{self.name}.angle": float(self.angle(t)), f"{self.name}.moment": moment}
-
-
 class _Driven:
     """What the driven components share: the motion on the device, and its end."""
 
@@ -90,22 +45,34 @@ class _Driven:
                           "hold their last position at rest", RuntimeWarning, stacklevel=2)
 
 
-class DrivenRotation(_Driven, PrescribedRotation):
+class DrivenRotation(_Driven, Component):
     """Rotates one wall group about a pivot by the angle of a :class:`Motion` (see :func:`driven_rotation`).
 
-    A :class:`PrescribedRotation` in its series (``NAME.angle``, ``NAME.moment``), so that what reads
-    a rotation's moment (the sloshing tank's series) takes either.
+    Series ``NAME.angle`` (rad) and ``NAME.moment`` (N m per metre in 2D, about the pivot, CCW): what
+    reads a rotation's moment (the sloshing tank's series) takes any rotation.
     """
 
+    @property
+    def moved_groups(self) -> list[str]:
+        return [self.group.name]
+
     def __init__(self, solver, *, group, pivot, motion, name):
-        Component.__init__(self, solver)
-        self._place(solver, group, pivot, name)
+        super().__init__(solver)
+        sc = solver.model.scene
+        g = _group(solver, group)
+        self.group = g
+        self.first = solver.model.n_fluid + g.start
+        self.pivot = np.array([pivot[0], pivot[1], 0.0])
+        r0 = sc.wall_x[g.start:g.start + g.count] - self.pivot
+        self.body_r = wp.array(r0.astype(np.float32), dtype=wp.vec3, device=solver.model.device)
+        """Offsets of the group's particles from the pivot at angle 0 (m), shape (count,)."""
+        self.name = name
         self._drive(motion)
         self.passes = [f"driven_rotation({group}: {motion.source})"]
 
     def kinematics(self, state):
         s = self.solver
-        wp.launch(motion_kernels.rotate_walls_driven, dim=self.group.count,
+        wp.launch(motion_kernels.rotate_walls, dim=self.group.count,
                   inputs=[self.body_r, self.first, wp.vec3(*self.pivot.astype(np.float32)), self.params, s.clock,
                           state.x, state.v, s.v_eval, state.a], device=s.model.device)
 
@@ -113,14 +80,34 @@ class DrivenRotation(_Driven, PrescribedRotation):
         self._check_end(t)
         return float(self.motion.evaluate(t)[0])
 
+    def series(self, state) -> dict[str, float]:
+        s = self.solver
+        t = float(s.clock.numpy()[0])
+        g = self.group
+        f = s.wall_force.numpy()[g.start:g.start + g.count].astype(np.float64)
+        x = state.x.numpy()[self.first:self.first + g.count].astype(np.float64) - self.pivot
+        moment = float(np.sum(x[:, 0] * f[:, 1] - x[:, 1] * f[:, 0]))
+        return {f"{self.name}.angle": self.angle(t), f"{self.name}.moment": moment}
+
+
+class PrescribedRotation(DrivenRotation):
+    """A :class:`DrivenRotation` by theta = A r(t) sin(omega t + phase) (see :func:`prescribed_rotation`)."""
+
+    def __init__(self, solver, *, group, pivot, amplitude, omega, phase, ramp_time, name):
+        motion = Motion(HARMONIC, "rad", amplitude=float(amplitude), omega=float(omega), phase=float(phase),
+                        ramp_time=float(ramp_time), source=f"harmonic {amplitude:g} rad at {omega:g} rad/s")
+        super().__init__(solver, group=group, pivot=pivot, motion=motion, name=name)
+        self.amplitude, self.omega, self.phase, self.ramp_time = amplitude, omega, phase, ramp_time
+        self.passes = [f"prescribed_rotation({group})"]
+
 
 class DrivenTranslation(_Driven, Component):
+    """Translates one wall group along a direction by the displacement of a :class:`Motion`
+    (see :func:`driven_translation`)."""
+
     @property
     def moved_groups(self) -> list[str]:
         return [self.group.name]
-
-    """Translates one wall group along a direction by the displacement of a :class:`Motion`
-    (see :func:`driven_translation`)."""
 
     def __init__(self, solver, *, group, direction, motion, name):
         super().__init__(solver)
