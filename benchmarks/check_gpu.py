@@ -56,7 +56,7 @@ def compare(ref, other) -> tuple[float, str]:
 def scenes(quick: bool):
     dx_tank = 0.006 if quick else 0.004
     yield "sloshing", ws.scenes.sloshing_tank(4.0, dx=dx_tank), dict(t_end=0.2, output_dt=0.01)
-    yield "ballast", ws.scenes.ballast_ship(case=2, H=0.5, dx=0.04), dict(t_end=0.2, output_dt=0.02)
+    yield "ballast", ws.scenes.ballast_ship(case=2, H=0.5, dx=0.04, thicken_walls=True), dict(t_end=0.2, output_dt=0.02)
     yield "dam_break_3d", ws.scenes.dam_break(resolution=8, dim=3), dict(t_end=0.1, output_dt=0.01)
 
 

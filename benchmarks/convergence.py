@@ -69,7 +69,7 @@ def run_lobovsky(resolution: int, device: str, tuning: dict | None = None):
     ts = scene.params.time_scale
     # sample the impact finely: the sensor of Lobovsky et al. recorded at 20 kHz
     res = ws.run(scene, t_end=3.5 / ts, device=device, output_dt=0.005 / ts, health="count", tuning=tuning)
-    p_nd = res.series["p2"] / (scene.rho0 * 9.81 * scene.params["H"])
+    p_nd = res.series["p2"] / (scene.rho0 * 9.81 * scene.params.H)
     pk = ws.analysis.lobovsky_first_peak(res.times * ts, p_nd)
     # averaged over the acoustic ringing period of the weakly compressible impact (docstring of
     # lobovsky_first_peak), the signal compares with the sensor's
@@ -99,7 +99,7 @@ def write(rows, out):
             f.write("| " + " | ".join(fmt(r.get(k, "")) for k in keys) + " |\n")
     with open(os.path.join(out, "meta.json"), "w") as f:
         json.dump({"command": " ".join(sys.argv), "date": time.strftime("%Y-%m-%d"),
-                   "warpsph": ws.__version__}, f, indent=2)
+                   "device": sorted({r["device"] for r in rows}), "warpsph": ws.__version__}, f, indent=2)
 
 
 def fmt(v):

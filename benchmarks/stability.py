@@ -236,7 +236,7 @@ def cases(prof):
         label = "" if c0 is None else f", c0 = {c0:g} m/s"
         out.append(dict(group="bodies", name=f"ballast ship case 2, H = 0.7 m (capsizing){label}",
                         t_end=prof["ship_t"],
-                        scene=lambda c0=c0: ws.scenes.ballast_ship(case=2, H=0.7, dx=prof["ship_dx"], c0=c0),
+                        scene=lambda c0=c0: ws.scenes.ballast_ship(case=2, H=0.7, dx=prof["ship_dx"], thicken_walls=True, c0=c0),
                         run=dict(output_dt=0.05), metric=ship_leaks))
     bdx = prof["box_dx"]
     w, h = 0.24, 0.2

@@ -136,6 +136,13 @@ def cases(device_is_cuda: bool, only: list[str] | None):
                 2000 if device_is_cuda else 20, small if device_is_cuda else big))
     out.append(("sloshing_batch_20", lambda: sloshing_batch(20), 2000 if device_is_cuda else 10,
                 small[1:] if device_is_cuda else big))
+    # the ballast study's 12 runs (3 cases x 4 heights of G) as one batch, beside one ship of the same dx
+    if device_is_cuda:
+        out.append(("ballast_batch_12", lambda: ballast_batch(0.01), 1000, small))
+    else:
+        out.append(("ballast_ship_dx0.04", lambda: ws.scenes.ballast_ship(case=3, H=0.5, dx=0.04, thicken_walls=True),
+                    40, big))
+        out.append(("ballast_batch_12_dx0.04", lambda: ballast_batch(0.04), 8, big))
     if only:
         out = [c for c in out if any(o in c[0] for o in only)]
     return out
@@ -148,6 +155,21 @@ def sloshing_batch(n: int):
     omegas = np.linspace(1.0, 10.0, n)
     c0 = max(ws.scenes.sloshing_tank(omega=w, dx=0.002).c0 for w in omegas)
     return combine([ws.scenes.sloshing_tank(omega=w, dx=0.002, c0=c0) for w in omegas])
+
+
+def ballast_batch(dx: float):
+    """The ballast study's ships (cases 1 to 3, H = 0.25 to 0.625 m) as one batched scene, as
+    ``warpsph ballast-sweep --batch 12`` runs them (walls thickened where dx cannot hold them)."""
+    from warpsph.scene.batch import combine
+
+    thicken = dx > 0.01
+    ships = [ws.scenes.ballast_ship(case=c, H=h, dx=dx, thicken_walls=thicken)
+             for h in (0.25, 0.375, 0.5, 0.625) for c in (1, 2, 3)]
+    c0 = max(sc.c0 for sc in ships)
+    if any(sc.c0 != c0 for sc in ships):
+        ships = [ws.scenes.ballast_ship(case=c, H=h, dx=dx, thicken_walls=thicken, c0=c0)
+                 for h in (0.25, 0.375, 0.5, 0.625) for c in (1, 2, 3)]
+    return combine(ships)
 
 
 def main(argv=None):

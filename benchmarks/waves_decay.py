@@ -37,7 +37,10 @@ from warpsph.cases.waves.standing import decay, standing_wave_tank
 from warpsph.errors import SimulationError
 from warpsph.runtime.run import run
 
-BASE = dict(c0=30.0)
+PACKAGE_SCHEME = dict(kernel="cubic_spline", h_factor=1.3, alpha=0.01)
+"""The package's default scheme, named: the wave scenes default to another (``warpsph.cases.waves.scheme``)."""
+
+BASE = dict(c0=30.0, **PACKAGE_SCHEME)
 """The base scheme: the package's defaults (cubic spline, h = 1.3 dx, delta = 0.1, alpha = 0.01,
 Morris mu = 1e-3 Pa s, Adami walls) with the issue's c0."""
 
@@ -58,6 +61,10 @@ VARIANTS = {
     "wendland": (dict(kernel="wendland_c2"), {}),
     "wendland_h2.0": (dict(kernel="wendland_c2", h_factor=2.0), {}),
     "wendland_h2.0_alpha0": (dict(kernel="wendland_c2", h_factor=2.0, alpha=0.0), {}),
+    # the middle candidates of the default-scheme choice (docs/validation/waves.md, "Choosing the
+    # default scheme"): a narrower support, 3 (h = 1.5 dx) or 3.4 dx (1.7 dx) instead of 4 dx
+    "wendland_h1.5_alpha0": (dict(kernel="wendland_c2", h_factor=1.5, alpha=0.0), {}),
+    "wendland_h1.7_alpha0": (dict(kernel="wendland_c2", h_factor=1.7, alpha=0.0), {}),
     "wendland_h2.0_alpha0_mu0": (dict(kernel="wendland_c2", h_factor=2.0, alpha=0.0, mu=0.0), {}),
     "wendland_h2.0_alpha0_delta0.02": (dict(kernel="wendland_c2", h_factor=2.0, alpha=0.0, delta=0.02), {}),
     "h2.0_alpha0": (dict(h_factor=2.0, alpha=0.0), {}),
@@ -193,6 +200,7 @@ def run_flume(flume: str, name: str, dx: float, *, device: str, t_end: float | N
     physics, run_opts = VARIANTS[name]
     kind, mk = f["maker"]
     maker = WaveMaker(kind, **mk)
+    physics = {**PACKAGE_SCHEME, **physics}  # variants change the package's scheme, as for the standing wave
     scene = wave_flume(dx, maker=maker, depth=f["depth"], length=f["length"], probes=f["probes"], **physics)
     t_end = f["t_end"] if t_end is None else t_end
     row = dict(case=f"flume-{flume}", variant=name, dx=dx, physics=physics, run=run_opts, fluid=scene.n_fluid,

@@ -44,7 +44,7 @@ def main(argv=None):
     p.add_argument("--record-scale", type=float, default=None, help="factor on the paddle record (default: the "
                    "experiment's, +1 for ciemito, -1 for hadzic: warpsph.cases.waves.experiments.HADZIC_SIGN)")
     for key, typ in (("kernel", str), ("h-factor", float), ("alpha", float), ("delta", float), ("c0", float)):
-        p.add_argument(f"--{key}", type=typ, default=None, help="physics option (default: the package's)")
+        p.add_argument(f"--{key}", type=typ, default=None, help="physics option (default: the wave scenes' scheme, warpsph.cases.waves.scheme)")
     a = p.parse_args(argv)
     physics = {k: getattr(a, k.replace("-", "_")) for k in ("kernel", "h_factor", "alpha", "delta", "c0")
                if getattr(a, k) is not None}

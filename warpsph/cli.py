@@ -17,6 +17,8 @@ from .cases.dam_break import cli as _dam_break  # noqa: F401
 from .cases.sloshing import cli as _sloshing  # noqa: F401
 from .cases.ballast import cli as _ballast  # noqa: F401
 from .cases.waves import cli as _waves  # noqa: F401
+from .cases.impact import cli as _impact  # noqa: F401
+from .cases.tuned_tank import cli as _tuned_tank  # noqa: F401
 from .cases.commands import COMMANDS, set_output_stream, summary
 from .errors import SimulationError
 from .version import __version__

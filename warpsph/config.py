@@ -71,6 +71,9 @@ class PhysicsOptions:
     wall_pressure_floor: float | None = option(None, "Pa", "smallest pressure the Adami extrapolation gives a wall "
                                                "particle (None: none; 0 stops walls from pulling fluid in)",
                                                optional=True)
+    floor_fluid_at_walls: bool = option(True, "", "floor the fluid's own pressure at wall_pressure_floor too where it "
+                                        "meets a wall, so no tension pulls a lone particle into a drying wall "
+                                        "(no effect without a floor)", device=True, cli=False)
 
     def __post_init__(self):
         check(self)
@@ -178,7 +181,8 @@ def add_physics_arguments(parser: argparse.ArgumentParser, *, defaults: dict | N
             kw["type"] = _parse_type(f)
         g.add_argument(_flag(f.name), **kw)
     g.add_argument("--paper-scheme", action="store_true",
-                   help="the paper's plain scheme: no density diffusion, no artificial viscosity (delta = alpha = 0)")
+                   help="the paper's plain scheme: M4 cubic spline at h = 1.3 dx, no density diffusion, no artificial "
+                        "viscosity (delta = alpha = 0), whatever the command's own scheme")
     return g
 
 
@@ -190,8 +194,12 @@ def physics_from_args(ns: argparse.Namespace, *, defaults: dict | None = None) -
         if val is not None:
             kw[name] = None if val == _GIVEN_NONE else val
     if getattr(ns, "paper_scheme", False):
-        kw.update(delta=0.0, alpha=0.0)
+        kw.update(PAPER_SCHEME)
     return kw
+
+
+PAPER_SCHEME = dict(kernel="cubic_spline", h_factor=1.3, delta=0.0, alpha=0.0)
+"""The paper's scheme (its eqs. 8-10): the physics options that reach it from any command's defaults."""
 
 
 # -- run options ---------------------------------------------------------------------------------------
@@ -220,7 +228,7 @@ class RunOptions:
     t_end: float = run_option(None, "s", "end time of the run, from t = 0", positive=True, optional=False,
                               saved=True)
     device: str = run_option("cpu", "", "where to run: \"cpu\", \"cuda\" (the first GPU), \"cuda:N\", or \"auto\" "
-                             "(the first GPU when there is one, else the CPU)")
+                             "(the first GPU when there is one, else the CPU)", saved=True)
     output_dt: float | None = run_option(None, "s", "interval of the recorded series (default t_end / 100)",
                                          positive=True, fixed=True)
     progress: bool = run_option(False, "", "print the progress on stderr")
@@ -237,7 +245,7 @@ class RunOptions:
                                            "results and frames come back in the scene's order", low=0, fixed=True)
     tuning: dict | None = run_option(None, "", "performance knobs that do not change the physics: cell_factor "
                                      "(hash-grid cell over the kernel support, default 0.5 in 2D on CUDA, else 1), "
-                                     "tiled and lanes (see warpsph.sim.solver.Solver)")
+                                     "tiled and lanes (see warpsph.sim.solver.Solver)", saved=True)
     writers: list | None = run_option(None, "", "frame writers (objects with dt, open(scene, solver), write(frame) "
                                       "and close(), such as the USD writer); each gets a warpsph.runtime.writers."
                                       "Frame every dt seconds")
@@ -256,12 +264,16 @@ class RunOptions:
                              "'stop' raises warpsph.SimulationError at the first failed check, 'count' goes on "
                              "counting failures in result.stats['health'], 'off'", choices=("stop", "count", "off"),
                              saved=True)
-    max_density_error: float = run_option(0.10, "1", "largest compression rho / rho0 - 1 of any fluid particle "
-                                          "(10 %: a dam-break front hitting a wall compresses single corner "
-                                          "particles by 5 to 7 % at c0 = 10 v_max without any instability, "
-                                          "benchmarks/convergence.py, Lobovsky case)", positive=True, fixed=True)
-    dt_floor: float | None = run_option(None, "s", "smallest stable time step allowed (default 1 % of cfl h / c0)",
-                                        low=0.0, fixed=True)
+    max_density_error: float | None = run_option(None, "1", "largest compression rho / rho0 - 1 of any fluid "
+                                                 "particle (health check 'density'; default 0.03, the dam break "
+                                                 "0.08, sloshing 0.10: warpsph.sim.health.default_bounds)", positive=True, fixed=True)
+    max_expansion: float | None = run_option(None, "1", "largest expansion 1 - rho / rho0 of a fluid particle with a "
+                                             "full neighbourhood (health check 'expansion'; splashes are not "
+                                             "checked; default 0.05)", positive=True, fixed=True)
+    max_mach: float | None = run_option(None, "1", "largest Mach number abs(v) / c0 of any fluid particle (health "
+                                        "check 'speed'; default 0.3)", positive=True, fixed=True)
+    dt_floor: float | None = run_option(None, "s", "smallest stable time step allowed (health check 'dt_collapse'; "
+                                        "default 0.25 cfl h / c0)", low=0.0, fixed=True)
     remove_lost: bool = run_option(False, "", "remove the fluid particles that leave the domain (counted in the "
                                    "series and result.stats['particles_lost']) instead of stopping", fixed=True)
     checkpoint: str | None = run_option(None, "", "directory where the whole state is saved every checkpoint_dt, "

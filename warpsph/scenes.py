@@ -8,6 +8,8 @@
 - :func:`wave_flume`: a wave flume with a flap or piston wave maker driven by a formula or a
   measured record, and a damping zone (:mod:`warpsph.cases.waves`).
 - :func:`boxes_in_tank`: floating boxes in a closed tank.
+- :func:`ren2015_box_flume`, :func:`hadzic_box_flume`: a floating box in a piston flume's regular
+  waves (Ren et al. 2015) and in a flap flume's chirp (Hadzic et al. 2005), :mod:`warpsph.cases.waves.boxes`.
 
 The scenes live with their cases in :mod:`warpsph.cases`; this module names them.
 """
@@ -18,7 +20,11 @@ import importlib
 _SCENES = {"dam_break": ("dam_break", "dam_break"), "hydrostatic_tank": ("hydrostatic", "hydrostatic_tank"),
            "sloshing_tank": ("sloshing", "sloshing_tank"), "ballast_ship": ("ballast", "ballast_ship"),
            "ballast_flume": ("ballast", "wave_flume"), "wave_flume": ("waves", "wave_flume"),
-           "boxes_in_tank": ("floating", "boxes_in_tank")}
+           "boxes_in_tank": ("floating", "boxes_in_tank"),
+           "sloshing_spheric_tc10": ("impact", "sloshing_spheric_tc10"),
+           "tuned_tank_spheric_tc9": ("tuned_tank", "tuned_tank_spheric_tc9"),
+           "ren2015_box_flume": ("waves", "ren2015_box_flume"),
+           "hadzic_box_flume": ("waves", "hadzic_box_flume")}
 """Public name -> (case, function in the case's scene module)."""
 
 

@@ -7,12 +7,12 @@ this module names them.
 from .cases.ballast.flume import run_flume
 from .cases.ballast.heel import heel_check
 from .cases.ballast.plots import plot_flume, plot_heel_check, plot_righting_levers
-from .cases.ballast.study import BallastRun, BallastSweep, ballast, format_table, run_ballast
+from .cases.ballast.study import BallastRun, BallastSweep, ballast, format_table, run_ballast, run_ballast_batch
 from .cases.sloshing.plots import plot_moment_fit, plot_sloshing_sweep
 from .cases.sloshing.study import (COLUMNS, SloshingRun, SloshingSweep, coverage_order, parse_omegas, read_sloshing_table,
                                    run_sloshing, run_sloshing_batch, sloshing)
 
 __all__ = ["COLUMNS", "BallastRun", "BallastSweep", "SloshingRun", "SloshingSweep", "ballast", "coverage_order",
            "format_table", "heel_check", "parse_omegas", "plot_flume", "plot_heel_check", "plot_moment_fit",
-           "plot_righting_levers", "plot_sloshing_sweep", "read_sloshing_table", "run_ballast", "run_flume",
-           "run_sloshing", "run_sloshing_batch", "sloshing"]
+           "plot_righting_levers", "plot_sloshing_sweep", "read_sloshing_table", "run_ballast",
+           "run_ballast_batch", "run_flume", "run_sloshing", "run_sloshing_batch", "sloshing"]

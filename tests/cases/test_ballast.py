@@ -38,16 +38,16 @@ def test_reference_geometry():
 
 def test_bad_parameters_raise():
     with pytest.raises(ValueError, match="case"):
-        ws.scenes.ballast_ship(case=4, H=0.5, dx=0.05)
+        ws.scenes.ballast_ship(case=4, H=0.5, dx=0.05, thicken_walls=True)
     with pytest.raises(ValueError, match="H="):
-        ws.scenes.ballast_ship(case=1, H=0.9, dx=0.05)
+        ws.scenes.ballast_ship(case=1, H=0.9, dx=0.05, thicken_walls=True)
     with pytest.raises(ValueError, match="not a parameter"):
-        ws.scenes.ballast_ship(case=1, H=0.5, dx=0.05, params={"hull": {"weight": 3}})
+        ws.scenes.ballast_ship(case=1, H=0.5, dx=0.05, thicken_walls=True, params={"hull": {"weight": 3}})
 
 
 @pytest.mark.parametrize("case", [2, 3])
 def test_ship_starts_in_balance(case):
-    scene = ws.scenes.ballast_ship(case=case, H=0.5, dx=0.02, params=COARSE)
+    scene = ws.scenes.ballast_ship(case=case, H=0.5, dx=0.02, thicken_walls=True, params=COARSE)
     keel = scene.params.keel
     xc = 2.2
     fx = scene.fluid_x
@@ -87,7 +87,7 @@ def test_sweep_writes_its_table_and_each_run_s_stats(tmp_path):
     # its stats with the hydrostatics of the ship as built (walls thickened at dx = 0.05 m)
     csv = tmp_path / "table.csv"
     sweep = ws.sweeps.ballast([1], [0.5], dx=0.05, t_end=0.02, output_dt=0.01, csv=str(csv),
-                              series_dir=str(tmp_path / "runs"))
+                              series_dir=str(tmp_path / "runs"), scene_kwargs={"thicken_walls": True})
     (row,) = sweep.table()
     assert (row["case"], row["H"], row["steps"]) == (1, 0.5, sweep.runs[0].stats["steps"])
     assert csv.read_text().splitlines()[0].startswith("case,H,max_roll_deg")
@@ -96,3 +96,34 @@ def test_sweep_writes_its_table_and_each_run_s_stats(tmp_path):
     assert stats["hydrostatics"]["GM"] == pytest.approx(hydrostatics(1, 0.5, params=wide).GM, rel=1e-12)
     assert stats["thickened_walls"]["hull.wall"] == [0.04, pytest.approx(0.2)]
     assert (tmp_path / "runs" / "case1_H0.5.csv").exists()
+
+
+def test_a_dx_too_coarse_for_the_hull_walls_is_refused_unless_thickened(tmp_path, capsys):
+    from warpsph.cases.ballast.cli import cmd_ballast
+    from warpsph.cases.ballast.ship import smallest_dx_for_hull_walls
+    from warpsph.io.csv import read_notes, read_series
+
+    # the 0.04 m walls need 4 layers at h = 1.3 dx: dx = 0.01 m holds them, 0.04 m would make them 0.16 m
+    spec = reference_params()
+    assert smallest_dx_for_hull_walls(spec, 1.3) == pytest.approx(0.01)
+    assert "hull.wall" not in resolve_walls(spec, 0.01, 0.013)[1]
+    drawn = hydrostatics(2, 0.5, params=spec).GM
+    thick = hydrostatics(2, 0.5, params=resolve_walls(spec, 0.04, 0.052)[0]).GM
+    with pytest.raises(ValueError, match=r"dx <= 0\.01 m, or pass thicken_walls=True") as info:
+        ws.scenes.ballast_ship(case=2, H=0.5, dx=0.04)
+    assert "0.16 m" in str(info.value) and f"GM {thick:.3f} m instead of {drawn:.3f} m" in str(info.value)
+    with pytest.raises(ValueError, match="--thicken-walls"):
+        cmd_ballast(["--case", "2", "--H", "0.5", "--dx", "0.04", "--t-end", "0.01"])
+    # asked for: the JSON summary and the series CSV carry the thickened ship and the GM it gives
+    csv = tmp_path / "ship.csv"
+    cmd_ballast(["--case", "2", "--H", "0.5", "--dx", "0.04", "--thicken-walls", "--t-end", "0.02", "--output-dt",
+                 "0.01", "--csv", str(csv), "--quiet"])
+    out = json.loads(capsys.readouterr().out)
+    notes = read_notes(csv)
+    for doc in (out, notes):
+        assert doc["thickened_walls"]["hull.wall"] == [0.04, pytest.approx(0.16)]
+        assert doc["hull_wall"] == pytest.approx(0.16)
+        assert doc["GM"] == pytest.approx(thick, rel=1e-12)
+    assert notes["scene"] == "ballast_ship_case2_H0.5" and notes["dx"] == 0.04
+    series = read_series(csv)
+    np.testing.assert_allclose(series["t"], [0.0, 0.01, 0.02])

@@ -23,7 +23,7 @@ def _hull_particles(scene):
 
 def test_heeled_layout_keeps_off_the_walls_and_levels_the_ballast():
     heel = math.radians(4.0)
-    scene = ws.scenes.ballast_ship(case=2, H=0.5, dx=DX, heel=heel, flap=False)
+    scene = ws.scenes.ballast_ship(case=2, H=0.5, dx=DX, thicken_walls=True, heel=heel, flap=False)
     p = scene.params.ship
     H, half, depth = 0.5, 0.5 * p.hull.beam, p.hull.depth
     cog = scene.params.cog0
@@ -56,7 +56,7 @@ def test_heeled_layout_keeps_off_the_walls_and_levels_the_ballast():
     assert np.allclose(fx[inside].mean(axis=0), centroid, atol=0.3 * DX)
     # the hull floats at Archimedes' height for its heel: a wall-sided section keeps its immersed
     # area when turned about the waterline's centre, so turned about G, G must sink by (H - T)(1 - cos)
-    upright = ws.scenes.ballast_ship(case=2, H=0.5, dx=DX, flap=False).params.cog0[1]
+    upright = ws.scenes.ballast_ship(case=2, H=0.5, dx=DX, thicken_walls=True, flap=False).params.cog0[1]
     T = scene.params.masses.draft
     assert upright - cog[1] == pytest.approx((H - T) * (1 - c), abs=1e-7)
 
@@ -67,7 +67,7 @@ def test_heeled_start_has_the_hydrostatic_moment(H, heel_deg):
     # moment -Delta g GZ(heel) about G: upsetting (same sign as the heel) for GM = -0.068 m,
     # righting for GM = +0.307 m. Measured 7.6 of 8.6 N m and -39.4 of -39.5 N m at dx = 0.04 m.
     heel = math.radians(heel_deg)
-    scene = ws.scenes.ballast_ship(case=1, H=H, dx=DX, heel=heel, flap=False)
+    scene = ws.scenes.ballast_ship(case=1, H=H, dx=DX, thicken_walls=True, heel=heel, flap=False)
     res = ws.run(scene, t_end=1e-4, output_dt=1e-4)
     m0, ref = res.series["hull.moment"][0], scene.params.hydrostatic_moment0
     gm = hydrostatics(1, H).GM
@@ -83,7 +83,7 @@ def test_stable_hull_started_heeled_rights_itself_in_calm_water():
     # inertia, positive) can only delay the crossing (0.54 s measured at dx = 0.04 m); 1 s = 3 T/4
     # allows an effective inertia up to 9 I. A hull without righting moment never crosses.
     heel = math.radians(3.0)
-    scene = ws.scenes.ballast_ship(case=1, H=0.25, dx=DX, heel=heel, flap=False)
+    scene = ws.scenes.ballast_ship(case=1, H=0.25, dx=DX, thicken_walls=True, heel=heel, flap=False)
     assert scene.components and not any(c.module == "warpsph.features.moving_walls.component" for c in scene.components)
     res = ws.run(scene, t_end=1.0, output_dt=0.01)
     t, roll = res.times, res.series["roll"]
@@ -97,22 +97,22 @@ def test_stable_hull_started_heeled_rights_itself_in_calm_water():
 
 def test_heel_and_flap_bad_input():
     with pytest.raises(ValueError, match="heel="):
-        ws.scenes.ballast_ship(case=1, H=0.5, dx=0.05, heel=math.pi / 2)
+        ws.scenes.ballast_ship(case=1, H=0.5, dx=0.05, thicken_walls=True, heel=math.pi / 2)
     with pytest.raises(ValueError, match="heel="):
-        ws.scenes.ballast_ship(case=1, H=0.5, dx=0.05, heel=30.0)  # degrees by mistake
+        ws.scenes.ballast_ship(case=1, H=0.5, dx=0.05, thicken_walls=True, heel=30.0)  # degrees by mistake
     with pytest.raises(ValueError, match="heel="):
-        ws.scenes.ballast_ship(case=1, H=0.5, dx=0.05, heel=float("nan"))
+        ws.scenes.ballast_ship(case=1, H=0.5, dx=0.05, thicken_walls=True, heel=float("nan"))
     with pytest.raises(ValueError, match="heel=.*floor"):
-        ws.scenes.ballast_ship(case=1, H=0.5, dx=0.05, heel=math.radians(60))
+        ws.scenes.ballast_ship(case=1, H=0.5, dx=0.05, thicken_walls=True, heel=math.radians(60))
     with pytest.raises(ValueError, match="flap="):
-        ws.scenes.ballast_ship(case=1, H=0.5, dx=0.05, flap="off")
+        ws.scenes.ballast_ship(case=1, H=0.5, dx=0.05, thicken_walls=True, flap="off")
 
 
 def test_calm_water_and_wall_pressure_floor_defaults():
-    moving = ws.scenes.ballast_ship(case=1, H=0.5, dx=0.05)
+    moving = ws.scenes.ballast_ship(case=1, H=0.5, dx=0.05, thicken_walls=True)
     assert any(c.module == "warpsph.features.moving_walls.component" for c in moving.components)
     assert moving.wall_pressure_floor == 0.0
-    still = ws.scenes.ballast_ship(case=1, H=0.5, dx=0.05, params={"flap": {"amplitude_deg": 0.0}},
+    still = ws.scenes.ballast_ship(case=1, H=0.5, dx=0.05, thicken_walls=True, params={"flap": {"amplitude_deg": 0.0}},
                                    wall_pressure_floor=None)
     assert not any(c.module == "warpsph.features.moving_walls.component" for c in still.components)
     assert still.wall_pressure_floor is None
@@ -151,7 +151,7 @@ def test_heel_check_keeps_a_run_that_stops(tmp_path):
     # part it reached instead of raising; reusing the saved series gives the same row.
     from warpsph.cases.ballast.heel import heel_check
 
-    kw = dict(t_end=0.1, output_dt=0.01, series_dir=str(tmp_path))
+    kw = dict(t_end=0.1, output_dt=0.01, series_dir=str(tmp_path), scene_kwargs={"thicken_walls": True})
     live = heel_check(1, 0.625, [math.radians(5.0)], DX, "cpu", max_density_error=0.015, **kw)[0]
     st = live["stopped"]
     assert st is not None and st["what"] == "density"

@@ -24,7 +24,7 @@ def _scenes():
         "lobovsky": ws.scenes.dam_break(case="lobovsky", resolution=8),
         "sloshing": ws.scenes.sloshing_tank(4.0, dx=0.01),
         "floating": ws.scenes.boxes_in_tank(0.04, boxes=[box]),
-        "ballast": ws.scenes.ballast_ship(case=3, H=0.5, dx=0.04),
+        "ballast": ws.scenes.ballast_ship(case=3, H=0.5, dx=0.04, thicken_walls=True),
         "flume": wave_flume(0.05),
     }
 
@@ -113,8 +113,8 @@ def test_analyses_take_the_spec_or_its_overrides():
     assert hydrostatics(2, 0.5, params=over) == hydrostatics(2, 0.5, params=spec)
     assert hydrostatics(2, 0.5, params=over).mass == pytest.approx(280.0 + 1000 * 1.02 * 0.12)
     assert (righting_lever(2, 0.5, [0.3], params=over) == righting_lever(2, 0.5, [0.3], params=spec)).all()
-    a = ws.scenes.ballast_ship(case=2, H=0.5, dx=0.04, params=over)
-    b = ws.scenes.ballast_ship(case=2, H=0.5, dx=0.04, params=spec)
+    a = ws.scenes.ballast_ship(case=2, H=0.5, dx=0.04, thicken_walls=True, params=over)
+    b = ws.scenes.ballast_ship(case=2, H=0.5, dx=0.04, thicken_walls=True, params=spec)
     assert (a.fluid_x == b.fluid_x).all() and a.params == b.params
     assert a.params.ship.hull.mass == 280.0
 
@@ -125,6 +125,6 @@ def test_resolve_walls_returns_a_changed_copy():
     assert changed == {"ballast.bulkhead_thickness": (0.02, pytest.approx(0.04))}
     assert thick.ballast.bulkhead_thickness == pytest.approx(0.04) and thick.hull.wall == 0.04
     assert spec.ballast.bulkhead_thickness == 0.02  # the given spec is left as it was
-    scene = ws.scenes.ballast_ship(case=1, H=0.5, dx=0.05)
+    scene = ws.scenes.ballast_ship(case=1, H=0.5, dx=0.05, thicken_walls=True)
     assert scene.params.thickened_walls["hull.wall"] == (0.04, pytest.approx(0.2))
     assert scene.params.ship.hull.wall == pytest.approx(0.2)

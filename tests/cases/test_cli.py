@@ -25,12 +25,16 @@ FAST = {
     "dambreak": ["--resolution", "5", "--t-end", "0.05"],
     "slosh": ["--omega", "20", "--dx", "0.01", "--periods", "1", "--skip-periods", "0"],
     "slosh-sweep": ["--omega", "20", "--dx", "0.01", "--periods", "1", "--skip-periods", "0", "--csv", "TMP/sweep.csv"],
-    "ballast": ["--case", "1", "--H", "0.4", "--dx", "0.04", "--t-end", "0.05"],
-    "ballast-sweep": ["--cases", "1", "--Hs", "0.4", "--dx", "0.04", "--t-end", "0.05", "--out", "TMP/ballast"],
+    "ballast": ["--case", "1", "--H", "0.4", "--dx", "0.04", "--thicken-walls", "--t-end", "0.05"],
+    "ballast-sweep": ["--cases", "1", "--Hs", "0.4", "--dx", "0.04", "--thicken-walls", "--t-end", "0.05", "--out",
+                      "TMP/ballast"],
     "ballast-hydrostatics": ["--Hs", "0.4", "--heel-step", "15", "--csv", "TMP/hydrostatics.csv"],
     "waves": ["--dx", "0.05", "--depth", "0.2", "--length", "2", "--period", "0.6", "--ramp-time", "0.3",
               "--probes", "0.3", "--t-end", "1.85"],
     "standing-wave": ["--dx", "0.05", "--depth", "0.2", "--period", "0.5", "--t-end", "0.5"],
+    "waves-box": ["--experiment", "ren", "--dx", "0.05", "--time-shift", "1.6", "--t-end", "0.85"],
+    "tuned-tank": ["--liquid", "water", "--dx", "0.03", "--t-end", "0.2"],
+    "spheric10": ["--dx", "0.045", "--t-end", "2.8", "--output-dt", "0.01"],
 }
 
 PROGRESS = {"run": "t = ", "sweep": "[1/1]", "table": "| 0.4 | 1 |"}
@@ -103,6 +107,9 @@ def test_non_finite_numbers_are_written_as_null(capsys):
 
 # -- refused before the run, saying what is needed ------------------------------------------------
 REFUSED = {
+    "spheric10 window": (["spheric10", "--t-end", "1"], "t_end >= 2.775"),
+    "spheric10 record": (["spheric10", "--t-end", "9"], "record ends at t = 8.35 s"),
+    "waves-box window": (["waves-box", "--experiment", "hadzic", "--t-end", "5"], "needs t_end >= 6.8"),
     "slosh fit span": (["slosh", "--omega", "4", "--t-end", "2"], "t_end >= 3.142"),
     "slosh periods": (["slosh", "--omega", "4", "--periods", "1.5"], "--periods 1.5"),
     "slosh-sweep periods": (["slosh-sweep", "--omega", "4", "--periods", "1.5"], "--periods 1.5"),

@@ -21,16 +21,18 @@ def _gamma(**physics):
     return fit["gamma"], fit["omega"] / scene.params.omega - 1.0
 
 
-def test_default_scheme_decay_does_not_grow():
-    # a regression bound on today's default (0.40 1/s): it fails the bound of the next test, the
-    # default is kept until the lead changes it (the change moves every validation)
-    gamma, omega_error = _gamma()
+def test_the_package_scheme_decay_does_not_grow():
+    # a regression bound on the package's default scheme (0.40 1/s), which the tanks and the ship
+    # keep: it fails the bound of the next test by a factor 4
+    gamma, omega_error = _gamma(kernel="cubic_spline", h_factor=1.3, alpha=0.01)
     assert gamma < 0.45
     assert abs(omega_error) < 0.07  # 12.5 layers: +5 % measured
 
 
-def test_wendland_at_two_dx_without_artificial_viscosity_keeps_the_standing_wave():
-    # the bound that today's default fails by a factor 4: the candidate default scheme
-    gamma, omega_error = _gamma(kernel="wendland_c2", h_factor=2.0, alpha=0.0)
+def test_the_wave_scenes_scheme_keeps_the_standing_wave():
+    # the wave scenes' default (Wendland C2 at h = 2 dx, alpha = 0: warpsph.cases.waves.scheme), the
+    # bound that the package's scheme fails by a factor 4
+    gamma, omega_error = _gamma()
+    assert standing_wave_tank(0.04).physics.kernel == "wendland_c2"
     assert abs(gamma) < 0.1
     assert abs(omega_error) < 0.03  # -1.1 % measured

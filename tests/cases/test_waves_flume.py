@@ -23,19 +23,21 @@ PERIOD, HEIGHT = 0.8, 0.04
 
 
 def test_coarse_piston_first_waves_match_linear_theory(capsys):
-    # through the command, as a user runs it: the first full-height period at 2 depths from the paddle
+    # through the command, as a user runs it: three full-height periods at 2 depths from the paddle
     cmd_waves(["--maker", "piston", "--depth", "0.2", "--length", "1.8", "--damping-length", "0.8",
                "--period", str(PERIOD), "--wave-height", str(HEIGHT), "--ramp-time", str(PERIOD),
-               "--probes", "0.4", "--dx", "0.02", "--c0", "10", "--t-end", "2.6", "--output-dt", "0.02", "--quiet"])
+               "--probes", "0.4", "--dx", "0.02", "--c0", "10", "--t-end", "4.2", "--output-dt", "0.02", "--quiet"])
     text = capsys.readouterr().out
     out = json.loads(text[text.index("\n{") + 1:] if not text.startswith("{") else text)  # after Warp's load lines
     row = out["probes"][0]
-    assert row["periods"] == 1 and row["H_linear"] == pytest.approx(HEIGHT)
-    # measured 2026-12-16 (CPU): H = 0.916 and 2 a1 = 0.876 of linear theory. At 2 dx of wave height
-    # the scheme's dissipation takes 10 to 15 % by 2 depths (docs/validation/waves.md); a wrong transfer
-    # function, sign or paddle speed moves these by far more
-    assert 0.85 < row["ratio"] < 1.02
-    assert 0.80 < row["ratio1"] < 1.02
+    assert row["periods"] == 3 and row["H_linear"] == pytest.approx(HEIGHT)
+    # measured 2026-12-16 (CPU) with the wave scenes' scheme (Wendland C2, h = 2 dx, alpha = 0):
+    # H = 1.019 and 2 a1 = 1.006 of linear theory over these three periods (the first alone: 1.058
+    # and 1.030, the ramped front's overshoot); with the package's scheme 0.916 and 0.876 over the
+    # first period, its dissipation (docs/validation/waves.md). A wrong transfer function, sign or
+    # paddle speed moves these by far more
+    assert 0.95 < row["ratio"] < 1.06
+    assert 0.97 < row["ratio1"] < 1.03
     assert out["flume"]["maker"] == "piston" and out["flume"]["wave_height"] == pytest.approx(HEIGHT)
 
 

@@ -1,9 +1,12 @@
 """Write the reference series that tests/sim/test_bitwise.py compares every run against.
 
 The three runs (a hydrostatic tank, a sloshing tank, a ballast ship in waves, CPU, coarse) were
-recorded before the package was reorganised (issue "One house"); the refactor must leave every
-series and the final particle state bit-identical. Rerun this script only when a change is meant
-to change the numbers, and say so in the commit.
+recorded before the package was reorganised (issue "One house") and recorded again on 2026-12-16,
+after three changes meant to change the numbers: the harmonic rotation evaluated in float64 (one
+rotation kernel), the fluid's pressure floored where it meets a floored wall (drying walls) and the
+health series max_expansion and max_mach. A refactor must leave every series and the final
+particle state bit-identical. Rerun this script only when a change is meant to change the numbers,
+and say so in the commit.
 
     python tests/data/make_bitwise_reference.py
 """
@@ -21,7 +24,7 @@ def runs():
 
     yield "hydrostatic", ws.scenes.hydrostatic_tank(0.02), dict(t_end=0.1, output_dt=0.02)
     yield "sloshing", ws.scenes.sloshing_tank(4.0, dx=0.008), dict(t_end=0.06, output_dt=0.02)
-    yield "ballast", ws.scenes.ballast_ship(case=3, H=0.5, dx=0.04), dict(t_end=0.06, output_dt=0.02)
+    yield "ballast", ws.scenes.ballast_ship(case=3, H=0.5, dx=0.04, thicken_walls=True), dict(t_end=0.06, output_dt=0.02)
 
 
 def record():

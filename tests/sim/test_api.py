@@ -67,43 +67,55 @@ def _fresh_python(code):
     return out.stdout
 
 
-def test_hydrostatic_run_imports_only_what_it_uses():
-    code = (
-        "import sys, json, warpsph as ws\n"
-        "ws.run(ws.scenes.hydrostatic_tank(dx=0.05), t_end=0.005)\n"
-        "print(json.dumps(sorted(m for m in sys.modules if m.startswith('warpsph'))))\n"
-    )
-    mods = json.loads(_fresh_python(code).strip().splitlines()[-1])
-    assert "warpsph.sim.kernels.fluid" in mods
-    unused = [m for m in mods if m.startswith(("warpsph.features.", "warpsph.cases.sloshing", "warpsph.cases.ballast",
-                                               "warpsph.cases.dam_break", "warpsph.cases.floating", "warpsph.io.usd"))]
-    assert unused == []
-
-
-# each scene loads the feature modules it declares and no other (a feature's Warp module compiles
-# only where it is used): scene expression -> features it must load
+# every scene of ws.scenes loads the feature modules it declares and no other (a feature's Warp
+# module compiles only where it is used), and no other case's modules: scene -> (a coarse call,
+# the features it must load)
+PADDLE = "__import__('warpsph.features.moving_walls.paddle', fromlist=['piston'])"
 SCENE_FEATURES = {
-    "ws.scenes.dam_break(resolution=6)": set(),
-    "ws.scenes.sloshing_tank(4.0, dx=0.008)": {"moving_walls"},
-    "ws.scenes.boxes_in_tank(0.04, boxes=[dict(name='box', x=0.5, draft=0.06, width=0.24, height=0.2, mass=19.2)], "
-    "tank_length=1.0, depth=0.3, c0=15.0)": {"rigid"},
-    "ws.scenes.ballast_ship(case=1, H=0.5, dx=0.05)": {"rigid", "moving_walls", "damping"},
+    "hydrostatic_tank": ("ws.scenes.hydrostatic_tank(dx=0.05)", set()),
+    "dam_break": ("ws.scenes.dam_break(resolution=6)", set()),
+    "sloshing_tank": ("ws.scenes.sloshing_tank(4.0, dx=0.008)", {"moving_walls"}),
+    "boxes_in_tank": ("ws.scenes.boxes_in_tank(0.04, boxes=[dict(name='box', x=0.5, draft=0.06, width=0.24, "
+                      "height=0.2, mass=19.2)], tank_length=1.0, depth=0.3, c0=15.0)", {"rigid"}),
+    "ballast_ship": ("ws.scenes.ballast_ship(case=1, H=0.5, dx=0.05, thicken_walls=True)", {"rigid", "moving_walls", "damping"}),
+    "ballast_flume": ("ws.scenes.ballast_flume(dx=0.05)", {"moving_walls", "damping"}),
+    "wave_flume": (f"ws.scenes.wave_flume(0.05, maker={PADDLE}.piston(period=0.6, height=0.02), depth=0.2, "
+                   "length=2.0, probes=(0.3,))", {"moving_walls", "damping"}),
+    "ren2015_box_flume": ("ws.scenes.ren2015_box_flume(0.05)", {"rigid", "moving_walls"}),
+    "hadzic_box_flume": ("ws.scenes.hadzic_box_flume(0.025)", {"rigid", "moving_walls"}),
+    "tuned_tank_spheric_tc9": ("ws.scenes.tuned_tank_spheric_tc9('water', dx=0.03, t_end=1.0)", {"rigid"}),
+    "sloshing_spheric_tc10": ("ws.scenes.sloshing_spheric_tc10(dx=0.045, t_end=0.01)", {"moving_walls"}),
 }
+CASE_OF_SCENE = {"hydrostatic_tank": "hydrostatic", "dam_break": "dam_break", "sloshing_tank": "sloshing",
+                 "boxes_in_tank": "floating", "ballast_ship": "ballast", "ballast_flume": "ballast",
+                 "wave_flume": "waves", "ren2015_box_flume": "waves", "hadzic_box_flume": "waves",
+                 "tuned_tank_spheric_tc9": "tuned_tank", "sloshing_spheric_tc10": "impact"}
 
 
-@pytest.mark.parametrize("expr", sorted(SCENE_FEATURES))
-def test_each_scene_imports_only_its_features(expr):
+def test_every_scene_is_checked_for_its_imports():
+    assert set(SCENE_FEATURES) == set(ws.scenes.__all__) == set(CASE_OF_SCENE)
+
+
+@pytest.mark.parametrize("name", sorted(SCENE_FEATURES))
+def test_each_scene_imports_only_its_features(name):
+    expr, features = SCENE_FEATURES[name]
     code = (
         "import sys, json, warpsph as ws\n"
-        f"ws.run({expr}, t_end=0.002, output_dt=0.001)\n"
-        "print(json.dumps(sorted(m for m in sys.modules if m.startswith('warpsph'))))\n"
+        f"scene = {expr}\n"
+        "ws.run(scene, t_end=0.002, output_dt=0.001)\n"
+        "declared = sorted({c.module.split('.')[2] for c in scene.components if c.module.startswith('warpsph.features.')})\n"
+        "print(json.dumps([declared, sorted(m for m in sys.modules if m.startswith('warpsph'))]))\n"
     )
-    mods = json.loads(_fresh_python(code).strip().splitlines()[-1])
+    declared, mods = json.loads(_fresh_python(code).strip().splitlines()[-1])
+    assert set(declared) == features
     # a feature's spec (no Warp code) may be imported by a scene module; its component and kernels not
     loaded = {m.split(".")[2] for m in mods if m.startswith("warpsph.features.") and m.endswith((".component", ".kernels"))}
-    assert loaded == SCENE_FEATURES[expr]
+    assert loaded == features
     for feature in loaded:
         assert f"warpsph.features.{feature}.kernels" in mods
+    assert "warpsph.sim.kernels.fluid" in mods
+    cases = {m.split(".")[2] for m in mods if m.startswith("warpsph.cases.") and m.count(".") >= 2} - {"params"}
+    assert cases == {CASE_OF_SCENE[name]}
     assert "warpsph.io.usd" not in mods
 
 
@@ -151,3 +163,43 @@ def test_cli_help_and_run(tmp_path):
     assert series["t"][-1] == pytest.approx(0.02)
     bad = subprocess.run([sys.executable, "-m", "warpsph", "hydrostatic", "--dx", "-1"], capture_output=True, text=True)
     assert bad.returncode == 2 and "dx=" in bad.stderr
+
+
+def test_sweep_writes_one_usd_stage_per_run(tmp_path, capsys):
+    # `slosh-sweep --usd PATTERN`: a stage per roll frequency, each holding its own run (omega, t_end)
+    pxr = pytest.importorskip("pxr")
+    from warpsph.cli import main
+
+    pattern = str(tmp_path / "usd" / "slosh_{omega:g}.usda")
+    argv = ["slosh-sweep", "--omega", "20,25", "--dx", "0.01", "--periods", "1", "--skip-periods", "0",
+            "--usd", pattern, "--usd-fluid-every", "2", "--quiet"]
+    assert main(argv) == 0
+    out = json.loads(capsys.readouterr().out)
+    paths = [str(tmp_path / "usd" / f"slosh_{w}.usda") for w in (20, 25)]
+    assert out["usd"] == paths
+    for omega, path in zip((20.0, 25.0), paths):
+        stage = pxr.Usd.Stage.Open(path)
+        data = stage.GetRootLayer().customLayerData
+        assert data["scene_params"]["omega"] == omega
+        assert data["usd"]["fluid_every"] == 2
+        # one roll period: the stage's last frame is the run's end time
+        t_end = 2 * np.pi / omega
+        assert data["run"]["t_end"] == pytest.approx(t_end)
+        assert stage.GetEndTimeCode() / stage.GetTimeCodesPerSecond() == pytest.approx(t_end, rel=1e-6)
+
+
+def test_sweep_usd_paths_are_checked_before_the_first_run(tmp_path):
+    # one file for two runs would keep only the last: refused, naming the field to put in the path
+    with pytest.raises(ValueError, match=r"one file for 2 runs.*\{omega\}"):
+        ws.sweeps.sloshing([20.0, 25.0], 0.01, periods=1, skip_periods=0, usd=str(tmp_path / "s.usdc"))
+    with pytest.raises(ValueError, match=r"cannot fill in.*\{case\}, \{H\}"):
+        ws.sweeps.ballast([1], [0.4], dx=0.04, t_end=0.05, usd=str(tmp_path / "ship_{omega}.usdc"))
+    # a folder: a stage per run named as the run's series (nothing runs: the batch refusal comes first)
+    from warpsph.io.paths import per_run_paths
+
+    folder = tmp_path / "stages"
+    assert per_run_paths(str(folder) + "/", [("case1_H0.4", {}), ("case2_H0.4", {})]) == [
+        str(folder / "case1_H0.4.usdc"), str(folder / "case2_H0.4.usdc")]
+    assert folder.is_dir()
+    with pytest.raises(ValueError, match="batch"):
+        ws.sweeps.sloshing([20.0, 25.0], 0.01, periods=1, skip_periods=0, usd=str(folder), batch=True)

@@ -63,15 +63,15 @@ def test_damping_zone_moves_with_its_member():
     assert zones[1]["name"] == "s1/beach"
 
 
-def test_batch_refuses_rigid_bodies():
+def test_batch_refuses_a_component_that_declares_no_placement():
+    # a feature that cannot say how its arguments move with a member is refused, not guessed
     b = ws.SceneBuilder(dim=2, dx=0.02, c0=10.0)
     b.add_fluid_box((0.0, 0.0), (0.6, 0.2))
     b.add_walls(box=((0.0, 0.0), (0.6, 0.4)), name="tank")
-    b.add_rigid_body(name="box", polylines=[[(0.2, 0.15), (0.4, 0.15), (0.4, 0.3), (0.2, 0.3), (0.2, 0.15)]],
-                     thickness=0.04, mass=10.0, inertia=0.1, cog=(0.3, 0.22))
+    b.add_component(ws.ComponentSpec("mypkg.myfeature", "MyFeature", dict(group="tank", x=0.3), placement=None))
     sc = b.build()
     from warpsph.scene.batch import combine
-    with pytest.raises(NotImplementedError, match="RigidBodies"):
+    with pytest.raises(NotImplementedError, match="MyFeature"):
         combine([sc, sc])
 
 

@@ -108,8 +108,9 @@ def test_rolling_tank_resumed_is_identical(tmp_path):
 # ws.run's keywords and defaults before they were declared in RunOptions: the public API keeps them
 RUN_DEFAULTS = dict(device="cpu", output_dt=None, progress=False, csv=None, cfl=0.25, dt_max=1.0e-3, block=None,
                     graph=None, reorder_every=None, tuning=None, writers=None, usd=None, usd_dt=None,
-                    usd_options=None, dt=None, force_dt=False, health="stop", max_density_error=0.10,
-                    dt_floor=None, remove_lost=False, checkpoint=None, checkpoint_dt=None)
+                    usd_options=None, dt=None, force_dt=False, health="stop", max_density_error=None,
+                    max_expansion=None, max_mach=None, dt_floor=None, remove_lost=False, checkpoint=None,
+                    checkpoint_dt=None)
 
 
 def test_run_keywords_are_the_declared_options():
@@ -143,10 +144,52 @@ def test_checkpoint_saves_the_declared_options(tmp_path):
     assert saved == expected
     # the options that decide the steps, as before they were declared: a resume refuses to change each
     assert set(fixed_run_options()) == {"output_dt", "cfl", "dt_max", "dt", "block", "graph", "max_density_error",
-                                        "dt_floor", "remove_lost", "force_dt", "reorder_every"}
+                                        "max_expansion", "max_mach", "dt_floor", "remove_lost", "force_dt",
+                                        "reorder_every"}
     assert set(fixed_run_options()) <= set(saved)
+    # a resume continues where and how the run ran: its device and tuning knobs are saved too
+    assert saved["device"] == "cpu" and saved["tuning"] is None
     changed = dict(output_dt=OUT / 2, cfl=0.1, dt_max=5e-4, dt=1e-5, block=4, graph=True, max_density_error=0.2,
-                   dt_floor=1e-9, remove_lost=True, force_dt=True, reorder_every=8)
+                   max_expansion=0.1, max_mach=0.4, dt_floor=1e-9, remove_lost=True, force_dt=True, reorder_every=8)
     for name, value in changed.items():
         with pytest.raises(ValueError, match=f"cannot change.*{name}"):
             ws.resume(str(ck), t_end=T_END, **{name: value})
+
+
+def _same_run(a, b) -> bool:
+    return all(np.array_equal(a.particles[k], b.particles[k]) for k in ("x", "v", "rho"))
+
+
+def test_resume_keeps_the_tuning_and_the_device(dam, tmp_path):
+    # the hash-grid cell changes the order in which neighbours are summed, so the rounding: a resume
+    # that forgot the run's tuning would continue a different run
+    scene, _ = dam
+    tuning = {"cell_factor": 0.7}
+    full = ws.run(scene, t_end=T_END, output_dt=OUT, tuning=tuning)
+    ck = tmp_path / "ck"
+    ws.run(scene, t_end=T_END / 2, output_dt=OUT, tuning=tuning, checkpoint=str(ck), checkpoint_dt=3 * OUT)
+    res = ws.resume(str(ck), t_end=T_END)
+    assert_same_run(full, res)
+    assert res.stats["device"] == "cpu"
+    # the knobs may be changed on resume (they are not fixed): the run goes on, rounded otherwise
+    other = ws.resume(str(ck), t_end=T_END, at=T_END / 2, tuning={})  # the resume above saved at 0.06 s too
+    assert not _same_run(full, other)
+    np.testing.assert_allclose(other.particles["x"], full.particles["x"], atol=1e-3 * scene.dx)
+
+
+def test_resume_on_a_machine_without_the_run_s_device(dam, tmp_path):
+    # a checkpoint written on a GPU this machine lacks resumes on "auto" (here the CPU), with a warning
+    scene, full = dam
+    ck = tmp_path / "ck"
+    ws.run(scene, t_end=T_END / 2, output_dt=OUT, checkpoint=str(ck), checkpoint_dt=3 * OUT)
+    path = ck / "checkpoint_000003.npz"
+    with np.load(path) as data:
+        arrays = {k: data[k] for k in data.files}
+    meta = json.loads(bytes(arrays["meta.json"]).decode())
+    meta["run_args"]["device"] = "cuda:7"
+    arrays["meta.json"] = np.frombuffer(json.dumps(meta).encode(), dtype=np.uint8)
+    np.savez(path, **arrays)
+    with pytest.warns(UserWarning, match="device='cuda:7', which this machine lacks: it resumes on cpu"):
+        res = ws.resume(str(ck), t_end=T_END)
+    assert res.stats["device"] == "cpu"
+    assert_same_run(full, res)  # the same device as the uninterrupted run after all

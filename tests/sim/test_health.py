@@ -155,7 +155,9 @@ def test_particle_outside_the_domain_is_lost_or_removed():
 
 
 def test_removed_particles_reported_by_run():
-    b = ws.SceneBuilder(dim=2, dx=DX)
+    # c0 = 10 times the 3 m/s the water is thrown up at, and walls that only push: a floor that pulled
+    # the water back would put its bottom layers under tension (7 % expansion, the check 'expansion')
+    b = ws.SceneBuilder(dim=2, dx=DX, c0=30.0, wall_pressure_floor=0.0)
     b.add_fluid_box((0.0, 0.0), (0.2, 0.1))
     b.add_walls(box=((0.0, 0.0), (0.2, 0.15)), open_top=True, name="tank")
     scene = b.build()
@@ -259,3 +261,65 @@ def test_usd_written_before_a_failure_stays_valid(tmp_path):
     np.testing.assert_allclose(stage.times, [0.0, 0.02])
     assert np.all(np.isfinite(stage.points))
     np.testing.assert_allclose(stage.series_times, [0.0, 0.02])
+
+
+def test_a_particle_near_the_speed_of_sound_is_a_speed_failure():
+    scene = tank()
+    solver, state, health = checked_solver(scene)
+    assert health.check(state, {"t": 0.0, "steps": 0.0}) is None
+    # Mach 0.5, beyond the default bound 0.3
+    set_particle(state, 5, v=(0.3 * scene.c0, 0.4 * scene.c0))
+    row = {"t": 0.25, "steps": 9.0}
+    err = health.check(state, row)
+    assert err.what == "speed" and err.time == 0.25
+    assert err.bound == 0.3 and err.value == pytest.approx(0.5, rel=1e-6)
+    assert row["max_mach"] == pytest.approx(0.5, rel=1e-6)
+    assert "fluid particle 5" in err.where and "max_mach = 0.3" in str(err) and "Mach 0.5" in str(err)
+    assert "c0" in err.fix
+    # within a bound given to the run: no failure
+    solver, state, health = checked_solver(scene, max_mach=0.6)
+    set_particle(state, 5, v=(0.3 * scene.c0, 0.4 * scene.c0))
+    assert health.check(state, {"t": 0.25, "steps": 9.0}) is None
+
+
+def test_expansion_of_the_bulk_fails_a_splash_does_not():
+    scene = tank()
+    solver, state, health = checked_solver(scene)
+    x = scene.fluid_x
+    rho = state.rho.numpy()
+    # a particle in the middle of the water (full neighbourhood) and one in the top row (half of it
+    # in the air), each at 0.9 rho0
+    bulk = int(np.argmin(np.sum((x[:, :2] - [0.2, 0.1]) ** 2, axis=1)))
+    top = int(np.argmin(np.sum((x[:, :2] - [0.2, x[:, 1].max()]) ** 2, axis=1)))
+    rho[top] = 0.9 * scene.rho0
+    state.rho.assign(rho)
+    row = {"t": 0.1, "steps": 3.0}
+    assert health.check(state, row) is None and row["max_expansion"] < 0.01
+    rho[bulk] = 0.92 * scene.rho0
+    state.rho.assign(rho)
+    err = health.check(state, {"t": 0.1, "steps": 3.0})
+    assert err.what == "expansion" and err.bound == 0.05 and err.value == pytest.approx(0.08, rel=1e-4)
+    assert f"fluid particle {bulk} " in err.where and "max_expansion = 5 %" in str(err)
+
+
+def test_bounds_are_the_case_s_and_stated_in_the_result():
+    res = ws.run(tank(), t_end=0.01, output_dt=0.01)
+    bounds = res.stats["health"]["bounds"]
+    assert (bounds["max_density_error"], bounds["max_expansion"], bounds["max_mach"]) == (0.03, 0.05, 0.3)
+    assert bounds["dt_floor"] == pytest.approx(0.25 * 0.25 * res.scene.h / res.scene.c0)
+    res = ws.run(ws.scenes.dam_break(resolution=8), t_end=0.01, output_dt=0.01, max_mach=0.2)
+    bounds = res.stats["health"]["bounds"]
+    assert (bounds["max_density_error"], bounds["max_mach"]) == (0.08, 0.2)
+    assert "given: max_mach" in bounds["from"] and "'dam_break'" in bounds["from"]
+    with pytest.raises(ValueError, match="max_mach"):
+        ws.run(tank(), t_end=0.01, max_mach=-1.0)
+
+
+def test_a_coarse_dam_break_passes_the_default_checks():
+    # the validation run at coarse resolution, through the impact on the far wall (T = 3.5)
+    scene = ws.scenes.dam_break(resolution=10)
+    ts = scene.params.time_scale
+    res = ws.run(scene, t_end=3.5 / ts, output_dt=0.05 / ts)
+    assert res.stats["health"]["failures"] == {}
+    # and it reaches speeds a check of c0 would see: Mach above 0.1 at c0 = 10 v_max
+    assert 0.1 < np.max(res.series["max_mach"]) < 0.3

@@ -271,7 +271,7 @@ def test_bad_subset(tmp_path):
 def test_ballast_ship_roll_on_the_hull_prim(tmp_path):
     if not hasattr(ws.scenes, "ballast_ship"):
         pytest.skip("ws.scenes.ballast_ship does not exist yet")
-    scene = ws.scenes.ballast_ship(case=1, H=0.625, dx=0.04)
+    scene = ws.scenes.ballast_ship(case=1, H=0.625, dx=0.04, thicken_walls=True)
     path = tmp_path / "ship.usd"
     res = ws.run(scene, 0.1, output_dt=0.02, usd=str(path))
     assert compliance_errors(path) == []

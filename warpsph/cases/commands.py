@@ -39,8 +39,8 @@ COMMON_FLAGS = {
     "sweep": ("--device", "--csv", "--quiet", ("--dx", "--resolution"), ("--t-end", "--periods")),
     "table": ("--device", "--csv", "--quiet", ("--dx", "--resolution")),
 }
-"""The flags every command of a kind takes; a tuple: at least one of them. A sweep writes no USD
-stage (each run would overwrite it): write the stage of one of its runs with the run's command."""
+"""The flags every command of a kind takes; a tuple: at least one of them. A sweep that runs scenes
+may take ``--usd PATTERN`` (:func:`add_sweep_usd`): one stage per run, never one stage shared by its runs."""
 
 _out = {"stream": None}
 
@@ -144,21 +144,26 @@ def _run_help(name: str) -> str:
     return f"{f.metadata['help']}{unit}{shown}".replace("%", "%%")
 
 
-def add_usd_refusal(p: argparse.ArgumentParser):
-    """The USD flags of a sweep, hidden: taken so that :func:`sweep_outputs` refuses them with the
-    fix, rather than ignored or "unrecognized"."""
-    for flag in ("--usd", "--usd-dt", "--usd-fluid-every"):
-        p.add_argument(flag, default=None, help=argparse.SUPPRESS)
+def add_sweep_usd(p: argparse.ArgumentParser, *, fields: str):
+    """The USD flags of a sweep: ``--usd`` is a folder or a path pattern naming ``fields`` (e.g.
+    "{omega}"), one stage per run (resolved and checked before the first run by
+    :func:`warpsph.io.paths.per_run_paths`)."""
+    p.add_argument("--usd", default=None, metavar="PATTERN", help=(
+        f"write one USD stage per run: a folder ending in / (a stage per run in it) or a path naming the run's "
+        f"{fields}, e.g. out/run_{fields.split(',')[0].strip()}.usdc (.usd/.usdc binary, .usda text)"))
+    p.add_argument("--usd-dt", type=float, default=None, help=_run_help("usd_dt"))
+    p.add_argument("--usd-fluid-every", type=int, default=1, help="write the fluid on every k-th USD frame (default 1)")
 
 
 def add_common(p: argparse.ArgumentParser, *, t_end: float | None, dx: float | None, kind: str = "run",
                dx_help: str | None = None, t_end_help: str | None = None, output_dt_help: str | None = None,
-               csv_help: str | None = None):
+               csv_help: str | None = None, usd_fields: str | None = None):
     """The flags every command that runs a scene takes (:data:`COMMON_FLAGS`); ``t_end`` and ``dx``
     are the command's defaults. Where a default is None the command derives it, and says how in
     ``dx_help`` / ``t_end_help`` / ``output_dt_help`` (shown in --help instead of "(default None)").
-    ``kind="sweep"``: the same flags for many runs, without the USD ones; ``csv_help`` says what
-    the CSV file holds (default: the run's time series)."""
+    ``kind="sweep"``: the same flags for many runs, ``--usd`` a pattern of one stage per run
+    (:func:`add_sweep_usd`, naming the fields ``usd_fields``); ``csv_help`` says what the CSV file
+    holds (default: the run's time series)."""
     defaults = RunOptions.__dataclass_fields__
     # the numbers are checked where they are used (SceneBuilder, RunOptions), with messages naming them
     p.add_argument("--dx", type=float, default=dx,
@@ -180,7 +185,9 @@ def add_common(p: argparse.ArgumentParser, *, t_end: float | None, dx: float | N
         p.add_argument("--usd-fluid-every", type=int, default=1,
                        help="write the fluid on every k-th USD frame (default 1)")
     else:
-        add_usd_refusal(p)
+        if not usd_fields:
+            raise ValueError("add_common(kind='sweep') needs usd_fields: the fields of a run its --usd pattern names")
+        add_sweep_usd(p, fields=usd_fields)
 
 
 def physics_args(p: argparse.ArgumentParser, *, defaults: dict | None = None):
@@ -200,11 +207,12 @@ FOLDER_OPTIONS = ("out", "series_dir", "checkpoint")
 """Flags naming a folder a command writes into."""
 
 
-def prepare_outputs(a) -> None:
+def prepare_outputs(a, *, skip=()) -> None:
     """Check every output path a command was given before anything runs: missing folders are
-    created, an unwritable place is refused naming its flag (the same for every command)."""
+    created, an unwritable place is refused naming its flag (the same for every command);
+    ``skip``: flags checked elsewhere (a sweep's --usd pattern)."""
     for name in FILE_OPTIONS:
-        path = getattr(a, name, None)
+        path = None if name in skip else getattr(a, name, None)
         if path and not isinstance(path, bool):  # slosh-sweep's --plot is a switch, not a path
             prepare_file(path, what="--" + name.replace("_", "-"))
     for name in FOLDER_OPTIONS:
@@ -213,13 +221,14 @@ def prepare_outputs(a) -> None:
             prepare_folder(path, what="--" + name.replace("_", "-"))
 
 
-def sweep_outputs(a, *, one_run: str) -> None:
-    """The output checks of a sweep: its paths (:func:`prepare_outputs`), and no USD stage (each
-    run would overwrite it; ``one_run`` names the command that writes one run's stage)."""
-    if getattr(a, "usd", None) or getattr(a, "usd_dt", None) or getattr(a, "usd_fluid_every", None):
-        raise ValueError(f"--usd: a sweep writes no USD stage (each run would overwrite it); write the stage of "
-                         f"one run with `warpsph {one_run} ... --usd PATH`")
-    prepare_outputs(a)
+def sweep_outputs(a) -> dict:
+    """The output checks of a sweep: its paths (:func:`prepare_outputs`) but ``--usd``, a pattern
+    the sweep resolves per run and checks before the first (:func:`warpsph.io.paths.per_run_paths`).
+    Returns the sweep's USD keywords (``usd``, ``usd_dt``, ``usd_options``; empty without --usd)."""
+    prepare_outputs(a, skip=("usd",))
+    if not getattr(a, "usd", None):
+        return {}
+    return dict(usd=a.usd, usd_dt=a.usd_dt, usd_options=dict(fluid_every=a.usd_fluid_every))
 
 
 def run_kwargs(a) -> dict:

@@ -40,3 +40,35 @@ def _make_folder(folder: str, what: str, path: str):
     except OSError as err:
         raise ValueError(f"{what}={path!r}: cannot create the folder {folder!r} ({err.strerror}): "
                          "choose another path") from None
+
+
+def per_run_paths(pattern, runs: list[tuple[str, dict]], *, what: str = "--usd", suffix: str = ".usdc",
+                  thing: str = "USD stage") -> list[str]:
+    """One output path per run of a sweep from ``pattern``, checked before the first run.
+
+    ``runs``: (stem, fields) of each run, e.g. ("omega_4", {"omega": 4.0}). ``pattern`` is either a
+    folder (one that exists, or a path ending in a separator), into which each run writes
+    ``<stem><suffix>``, or a file path whose ``{field}`` placeholders (``str.format``: ``{omega}``,
+    ``{omega:g}``) each run fills in. ValueError naming ``what`` when a placeholder is unknown, when
+    two runs would write the same file (the later would overwrite the earlier: ``thing`` says what
+    a file holds) or when a place cannot be written; missing folders are created."""
+    pattern = os.fspath(pattern)
+    if not pattern:
+        raise ValueError(f"{what}: the path is empty")
+    if pattern.endswith((os.sep, "/")) or os.path.isdir(pattern):
+        paths = [os.path.join(pattern, stem + suffix) for stem, _ in runs]
+    else:
+        try:
+            paths = [pattern.format(**fields) for _, fields in runs]
+        except (KeyError, IndexError, ValueError) as err:
+            names = ", ".join("{" + k + "}" for k in (runs[0][1] if runs else {}))
+            raise ValueError(f"{what}={pattern!r}: cannot fill in the run's fields ({err!r}); the fields are "
+                             f"{names}") from None
+    if len(set(paths)) < len(paths):
+        names = ", ".join("{" + k + "}" for k in (runs[0][1] if runs else {}))
+        raise ValueError(f"{what}={pattern!r} names one file for {len(paths)} runs: a sweep writes no {thing} "
+                         f"shared by its runs (each would overwrite the one before); put the run's fields ({names}) "
+                         f"in the path or give a folder ending in '/' (a file per run)")
+    for path in paths:
+        prepare_file(path, what=what)
+    return paths

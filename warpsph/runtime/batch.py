@@ -1,10 +1,19 @@
 """Batched runs: run several scenes as one (:func:`warpsph.scene.batch.combine`) and split the
-result back into one :class:`Result` per member, each with its own series and health counts."""
+result back into one :class:`Result` per member, each with its own series, health counts and
+capsize time (the primary rigid body of each member sets its ``capsized_at``).
+
+A failed health check stops the whole batch under ``health="stop"`` (one set of launches, one
+time step): :func:`run_batch` raises the :class:`warpsph.SimulationError` with ``results``, one
+Result per member up to the failure, and ``members``, the members whose own particles failed (a
+collapse of the shared time step is every member's). Under ``health="count"`` the others go on,
+each counting only its own failures; a member that blows up still shrinks the shared time step.
+"""
 
 from __future__ import annotations
 
 import numpy as np
 
+from ..errors import SimulationError
 from ..scene import Scene
 from ..scene.batch import combine, prefix
 from .result import Result
@@ -39,8 +48,23 @@ def split(result, scenes: list[Scene], t_ends: list[float] | None = None):
             stats["health"] = health
         stats.update({"batch_members": len(scenes), "batch_particles": result.stats["particles"],
                       "particles": sc.n_particles, "fluid_particles": sc.n_fluid, "wall_particles": sc.n_wall})
-        out.append(Result(times=result.times[keep], series=series, particles={}, stats=stats, scene=sc))
+        if "body_capsized_at" in stats:
+            stats["body_capsized_at"] = {name[len(pre):]: t for name, t in stats["body_capsized_at"].items()
+                                         if name.startswith(pre)}
+        capsized_at = stats.pop("member_capsized_at", {}).get(pre)
+        if capsized_at is not None and t_ends is not None and capsized_at > t_ends[k] + 1e-12:
+            capsized_at = None  # after this member's own end: its solo run would not have seen it
+        out.append(Result(times=result.times[keep], series=series, particles={}, stats=stats, scene=sc,
+                          capsized_at=capsized_at))
     return out
+
+
+def failed_members(results: list[Result]) -> list[int]:
+    """The members of a split batch whose own particles failed a health check (a collapse of the
+    shared time step alone names every member)."""
+    own = [k for k, r in enumerate(results)
+           if set((r.stats.get("health") or {}).get("failures") or {}) - {"dt_collapse"}]
+    return own or [k for k, r in enumerate(results) if (r.stats.get("health") or {}).get("failures")]
 
 
 def run_batch(scenes: list[Scene], t_end, **run_kwargs):
@@ -49,5 +73,13 @@ def run_batch(scenes: list[Scene], t_end, **run_kwargs):
     if len(t_ends) != len(scenes):
         raise ValueError(f"t_end has {len(t_ends)} values for {len(scenes)} scenes")
     combined = combine(scenes)
-    res = run(combined, t_end=max(t_ends), **run_kwargs)
+    try:
+        res = run(combined, t_end=max(t_ends), **run_kwargs)
+    except SimulationError as err:
+        if err.result is None:
+            raise
+        err.results = split(err.result, scenes, t_ends)
+        err.members = failed_members(err.results)
+        err.args = (f"batch member(s) {err.members} of {len(scenes)}: {err}",)
+        raise
     return split(res, scenes, t_ends)

@@ -19,6 +19,14 @@ leaves the previous checkpoint intact; the ``keep`` latest are kept.
 result is bitwise identical to the uninterrupted run (``tests/sim/test_checkpoint.py``). Frame writers
 (USD) given to the resumed run start a new file at the resume time. Checkpoints are pickles and
 NumPy files: load only directories you wrote yourself.
+
+A resume continues where and how the run ran: with its ``device`` (as asked: "cpu", "cuda:1",
+"auto") and its ``tuning`` knobs (hash-grid cell, tiled passes), both saved, since the knobs change
+the summation order and so the rounding. Either may be changed (``ws.resume(dir, device="cuda")``):
+a run moved to another device continues from the same state, but no longer bitwise like the
+uninterrupted run, and that device's own defaults (blocks, graphs, reordering) apply. A checkpoint
+whose device this machine lacks (a GPU run resumed on a laptop) resumes on ``"auto"``, with a
+warning naming both.
 """
 
 from __future__ import annotations
@@ -28,11 +36,13 @@ import json
 import math
 import os
 import pickle
+import warnings
 
 import numpy as np
 import warp as wp
 
 from ..config import fixed_run_options
+from ..sim.device import pick_device
 
 STATE_ARRAYS = ("x", "v", "rho", "a", "drho", "body_q", "body_qd")
 SOLVER_ARRAYS = ("clock", "steps", "v_eval", "rho_eval", "p", "wall_viscous_v", "wall_force", "maxima",
@@ -129,7 +139,21 @@ def load(directory, *, at: float | None = None) -> dict:
         raise ValueError(f"at={at}: no checkpoint in {directory!r} at or before that time")
     with open(os.path.join(directory, "scene.pkl"), "rb") as f:
         chosen["scene"] = pickle.load(f)
+    args = chosen["meta"]["run_args"]
+    if not _available(args.get("device", "cpu")):
+        # the run's device is not on this machine: continue on the best one here, and say so once built
+        chosen["meta"]["device_missing"] = args["device"]
+        args["device"] = "auto"
     return chosen
+
+
+def _available(device: str) -> bool:
+    """Whether ``device`` (as a run names it) exists on this machine."""
+    try:
+        pick_device(device)
+    except ValueError:
+        return False
+    return True
 
 
 def restore(payload: dict, solver, state_a, state_b, health) -> tuple[list[dict], dict]:
@@ -144,4 +168,9 @@ def restore(payload: dict, solver, state_a, state_b, health) -> tuple[list[dict]
         if src.shape[0] != arr.shape[0]:
             raise ValueError(f"checkpoint array {name} has {src.shape[0]} entries, the run {arr.shape[0]}")
         arr.assign(src)
+    missing_device = payload["meta"].get("device_missing")
+    if missing_device:
+        warnings.warn(f"the checkpoint's run ran on device={missing_device!r}, which this machine lacks: it resumes "
+                      f"on {solver.model.device} (pass device=... to choose); the result is no longer bitwise "
+                      "that of the uninterrupted run", stacklevel=2)
     return [dict(r) for r in payload["meta"]["rows"]], dict(payload["meta"].get("loop", {}))

@@ -33,9 +33,9 @@ class Recorder:
         """Stream the series into the CSV file ``path`` (None: none), starting with the rows so far."""
         if not path:
             return
-        from ..io.csv import SeriesWriter  # the CSV writer loads only when asked for
+        from ..io.csv import SeriesWriter, scene_notes  # the CSV writer loads only when asked for
 
-        self.csv = SeriesWriter(path)
+        self.csv = SeriesWriter(path, notes=scene_notes(self.solver.model.scene))
         for row in self.rows:
             self.csv.write(row)
 

@@ -81,7 +81,7 @@ def run(scene: Scene, t_end: float, *, _restart: dict | None = None, **options) 
         solver, state_a, state_b = _build(scene, opts, device)
         measure = Measurements(solver)
         health = Health(solver, mode=opts.health, max_density_error=opts.max_density_error, dt_floor=opts.dt_floor,
-                        remove_lost=opts.remove_lost)
+                        max_expansion=opts.max_expansion, max_mach=opts.max_mach, remove_lost=opts.remove_lost)
         saver = None
         if opts.checkpoint is not None:
             saver = checkpoints.Checkpointer(opts.checkpoint, checkpoint_every, scene, opts.saved(),

@@ -83,7 +83,7 @@ def usd_writer(opts: RunOptions):
     from ..io.usd import UsdWriter  # pxr loads only for runs that write USD
 
     # the stage records the options that describe the run (those a checkpoint saves) and where it ran
-    run_params = dict(device=opts.device, **opts.saved())
+    run_params = opts.saved()
     return UsdWriter(opts.usd, opts.output_dt if opts.usd_dt is None else opts.usd_dt, **(opts.usd_options or {}),
                      run_params=run_params)
 

@@ -8,7 +8,13 @@ runs it once and splits the result back into one Result per scene, each with its
 All scenes of a batch share the solver's constants (dx, h, kernel, c0, equation of state,
 viscosities, wall model): build them with the same physics (a common ``c0``). They share the time
 step too: the batch takes the smallest stable dt of its members, so a member's trajectory differs
-from its solo run by the usual effect of a smaller dt, well inside the scheme's error.
+from its solo run by the usual effect of a smaller dt, well inside the scheme's error; at one fixed
+dt it is its solo run's to the float32 rounding of its shifted positions.
+
+Components move with their member by the placement each declares for its arguments
+(:attr:`warpsph.scene.ComponentSpec.placement`): flaps and rolling tanks, damping zones, and the
+rigid bodies, whose specs of every member join one (:func:`merge_bodies`; see
+:func:`warpsph.scene.scene.relocate_bodies` for what moves). A component with no placement is refused.
 """
 
 from __future__ import annotations
@@ -18,7 +24,7 @@ import dataclasses
 import numpy as np
 
 from ..config import physics_names
-from .scene import BatchLayout, Scene, WallGroup
+from .scene import BatchLayout, ComponentSpec, Scene, WallGroup
 
 SHARED = ("dim", "dx", "h", "c0")
 """What every member of a batch shares besides its physics options: one solver, one set of kernel
@@ -33,8 +39,49 @@ def prefix(k: int) -> str:
     return f"s{k}/"
 
 
-def combine(scenes: list[Scene], *, gap: float | None = None) -> Scene:
-    """One Scene holding ``scenes`` side by side along x (member k's names prefixed ``s{k}/``)."""
+def merge_bodies(specs: list[ComponentSpec]) -> list[ComponentSpec]:
+    """The members' specs with every spec of one feature that takes a list of bodies (placement
+    "bodies", the rigid bodies) joined into one, in the place of the first: one component moves
+    all the bodies of a batch (one launch per pass, and one ``state.body_q`` for all of them)."""
+    out, first = [], {}
+    for spec in specs:
+        keys = [k for k, how in (spec.placement or {}).items() if how == "bodies"]
+        if not keys:
+            out.append(spec)
+            continue
+        what = (spec.module, spec.factory)
+        if what not in first:
+            first[what] = len(out)
+            out.append(dataclasses.replace(spec, kwargs=dict(spec.kwargs)))
+            continue
+        joined = out[first[what]]
+        for key, val in spec.kwargs.items():
+            if key in keys:
+                joined.kwargs[key] = list(joined.kwargs[key]) + list(val)
+            elif not _same(joined.kwargs.get(key), val):
+                raise ValueError(f"component {spec.module}.{spec.factory}: the members give {key}={val!r} and "
+                                 f"{joined.kwargs.get(key)!r}; a batch joins their bodies into one component, "
+                                 "which needs the other arguments equal")
+    return out
+
+
+def _same(a, b) -> bool:
+    try:
+        return bool(np.all(np.asarray(a) == np.asarray(b)))
+    except (TypeError, ValueError):
+        return a == b
+
+
+def combine(scenes: list[Scene], *, gap: float | None = None, offset: float | None = None) -> Scene:
+    """One Scene holding ``scenes`` side by side along x (member k's names prefixed ``s{k}/``).
+
+    ``gap`` (m): free space between two members' domains (default 4 h + 2 dx, more than the
+    kernel support 2h). ``offset`` (m): shift along x of the first member (default: its domain
+    begins at x = 0); ``combine([scene], offset=batch.batch.offsets[k])`` places ``scene`` exactly
+    where member k of ``batch`` sits (run at one fixed dt, it gives the member's series bit for bit
+    on the CPU: tests/sim/test_batch_bodies.py).
+    Rigid bodies of every member join one component (:func:`merge_bodies`).
+    """
     if len(scenes) < 1:
         raise ValueError("combine needs at least one scene")
     first = scenes[0]
@@ -59,6 +106,9 @@ def combine(scenes: list[Scene], *, gap: float | None = None) -> Scene:
         lo, hi = sc.domain
         shift = np.zeros(3)
         shift[0] = cursor - lo[0]
+        if k == 0 and offset is not None:
+            shift[0] = float(offset)
+            cursor = shift[0] + lo[0]
         offsets.append(shift.copy())
         cursor += (hi[0] - lo[0]) + gap
         pre = prefix(k)
@@ -95,6 +145,7 @@ def combine(scenes: list[Scene], *, gap: float | None = None) -> Scene:
         lo_s, hi_s = lo + shift, hi + shift
         lo_all = lo_s if lo_all is None else np.minimum(lo_all, lo_s)
         hi_all = hi_s if hi_all is None else np.maximum(hi_all, hi_s)
+    comps = merge_bodies(comps)
     layout = BatchLayout(members=len(scenes), offsets=[float(o[0]) for o in offsets],
                          fluid_counts=[sc.n_fluid for sc in scenes], member_params=[sc.params for sc in scenes])
     return dataclasses.replace(

@@ -8,6 +8,7 @@ body-frame offsets and constants, and the fluid they displace.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -15,6 +16,43 @@ from . import geometry
 
 DOFS = ("x", "y", "roll")
 """Degrees of freedom of a 2D body: sway (x), heave (y), roll (about z)."""
+
+LOAD_KINDS = ("restoring_moment", "spring", "linear_damping", "dry_friction", "moving_mass", "custom")
+"""The external loads a body may declare (:mod:`warpsph.features.rigid.loads` makes them)."""
+
+LOAD_PARAMS = 4
+"""Most parameters of one load; a load with a table has 4 more slots after them (its table's first
+row, row count, start time and spacing), filled by the component."""
+
+PINNED_ONLY = ("moving_mass",)
+"""Loads defined only for a body rotating about a pin (a mass on a rail through the pin)."""
+
+
+@dataclass(frozen=True)
+class BodyLoad:
+    """An external load on a rigid body, as a scene declares it (host data; no Warp code).
+
+    The device evaluates ``function``, a ``@wp.func`` named "module:name" (the built-in loads':
+    :mod:`warpsph.features.rigid.kernels`), inside the step; see :mod:`warpsph.features.rigid.loads`
+    for its signature and for the functions that make these.
+    """
+
+    kind: str
+    """One of :data:`LOAD_KINDS`."""
+    params: tuple = ()
+    """Up to :data:`LOAD_PARAMS` finite numbers (SI units, per metre of length in 2D), read by ``function``."""
+    function: str = ""
+    """The ``@wp.func`` that evaluates the load, as "package.module:name"."""
+    rows: np.ndarray | None = field(default=None, compare=False)
+    """Optional time table, (n, 6) float64 quintic rows (:mod:`warpsph.sim.kernels.tables`)."""
+    t0: float = 0.0
+    """Time of the table's first node (s)."""
+    dt: float = 1.0
+    """Spacing of the table's nodes (s)."""
+    end: float = math.inf
+    """Time after which the table holds its last value (s); a run must end before it."""
+    label: str = ""
+    """What the load is, for reports (e.g. "moving mass 4.978 kg")."""
 
 def _rotate(p: np.ndarray, centre: np.ndarray, angle: float) -> np.ndarray:
     c, s = math.cos(angle), math.sin(angle)
@@ -90,3 +128,68 @@ def check_body(name, mass, inertia, dofs):
     if bad:
         raise ValueError(f"dofs={dofs!r}: {bad} unknown; use a subset of {DOFS} (empty: the body is held fixed)")
     return [1.0 if d in dofs else 0.0 for d in DOFS]
+
+
+def check_pin(name, pin, particles: np.ndarray, dx: float):
+    """The pin (x, y) as a float array, after checking it lies within the body's reach: no farther
+    from the nearest body particle than the body's own size (the diagonal of its particles' box)."""
+    p = np.asarray(pin, dtype=float).ravel()
+    if p.shape != (2,) or not np.all(np.isfinite(p)):
+        raise ValueError(f"pin={pin!r} of rigid body {name!r} must be a finite 2D point (x, y) in metres")
+    size = float(np.linalg.norm(particles.max(axis=0) - particles.min(axis=0))) + dx
+    gap = float(np.min(np.linalg.norm(particles - p, axis=1)))
+    if gap > size:
+        raise ValueError(f"pin={p.tolist()} of rigid body {name!r} lies {gap:.3g} m from the nearest particle of the "
+                         f"body, more than the body's size {size:.3g} m: a pin is a hinge on or near the body; give "
+                         "its coordinates in the scene frame (m) with the body upright")
+    return p
+
+
+def check_loads(name, loads, *, pinned: bool) -> list[BodyLoad]:
+    """The body's external loads after checking them (kinds, finite parameters, tables)."""
+    if loads is None:
+        return []
+    if isinstance(loads, (BodyLoad, str, dict)):
+        loads = [loads]
+    out = []
+    for k, ld in enumerate(loads):
+        if not isinstance(ld, BodyLoad):
+            raise ValueError(f"loads[{k}]={ld!r} of rigid body {name!r} is not a load: make it with "
+                             "warpsph.features.rigid.loads (restoring_moment, spring, linear_damping, dry_friction, "
+                             "moving_mass, custom)")
+        if ld.kind not in LOAD_KINDS:
+            raise ValueError(f"loads[{k}] of rigid body {name!r}: unknown load {ld.kind!r}; the loads are "
+                             f"{LOAD_KINDS} (a load of your own is custom(function='module:name', params=...))")
+        if ld.kind in PINNED_ONLY and not pinned:
+            raise ValueError(f"loads[{k}] of rigid body {name!r}: a {ld.kind} needs a body rotating about a pin "
+                             "(add_rigid_body(..., pin=(x, y)))")
+        params = tuple(ld.params)
+        if len(params) > LOAD_PARAMS:
+            raise ValueError(f"loads[{k}] ({ld.kind}) of rigid body {name!r} has {len(params)} parameters, more "
+                             f"than {LOAD_PARAMS}")
+        bad = [v for v in params if not (isinstance(v, (int, float, np.floating, np.integer)) and math.isfinite(v))]
+        if bad:
+            raise ValueError(f"loads[{k}] ({ld.kind}) of rigid body {name!r}: parameters {params} must be finite "
+                             f"numbers ({bad} is not)")
+        if ":" not in ld.function:
+            raise ValueError(f"loads[{k}] ({ld.kind}) of rigid body {name!r}: function={ld.function!r} must name "
+                             "its @wp.func as 'package.module:name'")
+        if ld.rows is not None:
+            rows = np.asarray(ld.rows, dtype=float)
+            if rows.ndim != 2 or rows.shape[1] != 6 or len(rows) < 1 or not np.all(np.isfinite(rows)):
+                raise ValueError(f"loads[{k}] ({ld.kind}) of rigid body {name!r}: its table must be finite (n, 6) rows")
+            if not (math.isfinite(ld.t0) and math.isfinite(ld.dt) and ld.dt > 0):
+                raise ValueError(f"loads[{k}] ({ld.kind}) of rigid body {name!r}: table t0={ld.t0}, dt={ld.dt} "
+                                 "must be finite, dt positive (s)")
+        out.append(ld)
+    return out
+
+
+def check_loads_cover(bodies, t_end: float) -> None:
+    """ValueError if a body's load table (a record, e.g. a moving mass's) ends before ``t_end`` (s)."""
+    for b in bodies:
+        for ld in b.get("loads", ()):
+            if t_end > ld.end + 1e-9:
+                raise ValueError(f"rigid body {b['name']!r}: the record of its {ld.label or ld.kind} ends at "
+                                 f"t = {ld.end:g} s, before t_end = {t_end:g} s (after its end it would hold its "
+                                 "last value): shorten the run or give a longer record")

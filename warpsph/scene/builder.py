@@ -12,7 +12,7 @@ import numpy as np
 
 from ..config import make_physics
 from . import geometry
-from .bodies import body_particles, check_body, displaced_fluid
+from .bodies import body_particles, check_body, check_loads, check_pin, displaced_fluid
 from .scene import ComponentSpec, Scene, WallGroup
 
 
@@ -61,7 +61,9 @@ class SceneBuilder:
         """Reference density (kg/m^3), the fluid's and the walls' particles' mass per volume."""
         self.g = float(self.physics.gravity)
         """Magnitude of gravity (m/s^2)."""
-        self.wall_layers = self.physics.wall_layers or int(math.ceil(2.0 * self.h / self.dx))
+        # the walls cover the kernel support 2h; the tolerance keeps 2h = 3 dx (h = 1.5 dx) at 3 layers,
+        # not 4 from a rounding error in h = h_factor dx
+        self.wall_layers = self.physics.wall_layers or int(math.ceil(2.0 * self.h / self.dx - 1e-9))
         """Layers of particles of box walls."""
         self._fluid: list[tuple[np.ndarray, np.ndarray, float]] = []  # positions, volumes, surface
         self._walls: list[tuple[str, np.ndarray, np.ndarray]] = []
@@ -174,7 +176,7 @@ class SceneBuilder:
 
     def add_rigid_body(self, *, name: str, polylines, thickness, mass: float, inertia: float, cog,
                        dofs=("x", "y", "roll"), side="right", roll: float = 0.0, displace: bool = True,
-                       primary: bool = False):
+                       primary: bool = False, pin=None, loads=()):
         """A free rigid body of wall particles (2D), moving under gravity and the fluid's load.
 
         ``polylines``: each the wet face of a body wall ``thickness`` deep (one value or one per
@@ -185,14 +187,36 @@ class SceneBuilder:
         CCW) about G. ``displace``: remove the fluid added so far inside the closed polylines or
         within 3/4 dx of the body's particles (add ballast water afterwards). ``primary``: this
         body's series are also "roll", "heave", "sway" and it sets ``Result.capsized_at``.
-        Series: see :mod:`warpsph.features.rigid`.
+
+        ``pin=(x, y)`` (m, the body upright): the body rotates about this fixed axis only (roll is
+        its one degree of freedom; ``dofs`` must be left out or be ("roll",)), with the moment of
+        inertia about the pin I_G + mass |G - pin|^2, the weight at G and the fluid's moment taken
+        about the pin, and ``roll`` the initial angle about the pin. The pin must lie within the
+        body's reach (no farther from its nearest particle than the body's size).
+
+        ``loads``: external loads declared with :mod:`warpsph.features.rigid.loads`
+        (``restoring_moment``, ``spring``, ``linear_damping``, ``dry_friction``, ``moving_mass``,
+        or ``custom`` with a ``@wp.func`` of your own), per metre of length like ``mass``; they are
+        evaluated on the device inside the step. Series: see :mod:`warpsph.features.rigid`.
         """
         if self.dim != 2:
             raise ValueError("rigid bodies are 2D only (sway, heave, roll)")
+        if pin is not None:
+            if tuple(dofs) not in (("roll",), ("x", "y", "roll")):
+                raise ValueError(f"dofs={tuple(dofs)!r} with pin={pin!r}: a pinned body only rolls about its pin; "
+                                 "leave dofs out (or give dofs=('roll',))")
+            dofs = ("roll",)
         free = check_body(name, mass, inertia, dofs)
         if not np.isfinite(roll):
             raise ValueError(f"roll={roll!r} must be a finite initial heel in radians")
-        pts, vol, offsets, pieces, outlines = body_particles(polylines, self.dx, thickness, side, cog, roll)
+        g0 = _vec(cog, 2, "cog")
+        origin = g0
+        if pin is not None:
+            upright, _, _, _, _ = body_particles(polylines, self.dx, thickness, side, cog, 0.0)
+            origin = check_pin(name, pin, upright, self.dx)
+        loads = check_loads(name, loads, pinned=pin is not None)
+        # a pinned body's frame has its origin on the pin: its pose is (pin, roll), its offsets from the pin
+        pts, vol, offsets, pieces, outlines = body_particles(polylines, self.dx, thickness, side, origin, roll)
         if displace:
             for k, (fx, fvol, surf) in enumerate(self._fluid):
                 keep = ~displaced_fluid(fx, pts, outlines, 0.75 * self.dx)
@@ -203,9 +227,14 @@ class SceneBuilder:
             raise ValueError(f"a rigid body named {name!r} exists already")
         if not self.bodies:
             self._bodies_at = len(self.components)
-        self.bodies.append(dict(name=name, offsets=offsets, mass=float(mass), inertia=float(inertia),
-                                cog=tuple(float(c) for c in cog), roll=float(roll), free=free,
-                                primary=bool(primary)))
+        arm = g0 - origin
+        body = dict(name=name, offsets=offsets, mass=float(mass), inertia=float(inertia + mass * arm @ arm),
+                    cog=tuple(float(c) for c in origin), roll=float(roll), free=free, primary=bool(primary))
+        if pin is not None or loads:
+            # keys only for bodies that use them: the scenes of free bodies stay as they were
+            body.update(pin=None if pin is None else tuple(float(c) for c in origin),
+                        cog_offset=tuple(float(c) for c in arm), loads=list(loads))
+        self.bodies.append(body)
         return self
 
     # -- probes --------------------------------------------------------------------------------
@@ -314,7 +343,8 @@ class SceneBuilder:
             # one component for every body: one launch per pass whatever their number
             # among the other components where the first body was added: their hooks run in that order
             specs.insert(self._bodies_at, ComponentSpec("warpsph.features.rigid.component", "RigidBodies",
-                                                        {"bodies": [dict(b) for b in self.bodies]}))
+                                                        {"bodies": [dict(b) for b in self.bodies]},
+                                                        placement=dict(bodies="bodies")))
         return specs
 
     def _probe_regions(self, wx) -> list[tuple[np.ndarray, np.ndarray, str]]:

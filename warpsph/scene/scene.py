@@ -14,10 +14,34 @@ import numpy as np
 
 from ..config import PhysicsOptions
 
-PLACEMENTS = ("fixed", "name", "x", "point")
+PLACEMENTS = ("fixed", "name", "x", "point", "bodies")
 """How a component argument moves when its scene is copied into a batch (see
 :attr:`ComponentSpec.placement`): unchanged, a name that takes the member's prefix, an x coordinate
-(m) or a point (x, y[, z]) shifted with the member."""
+(m), a point (x, y[, z]) shifted with the member, or a list of rigid-body dicts
+(:meth:`warpsph.SceneBuilder.add_rigid_body`, see :func:`relocate_bodies`)."""
+
+
+def relocate_bodies(bodies: list[dict], prefix: str, shift: np.ndarray) -> list[dict]:
+    """The rigid-body dicts of a scene copied into a batch as member ``prefix``, moved by ``shift`` (m, (3,)).
+
+    A body's name takes the prefix (its wall group's does too, in :func:`warpsph.scene.batch.combine`);
+    its frame's origin (``cog``: G, or the pin) and its ``pin`` move with the member; what is given
+    in the body frame (``offsets``, ``cog_offset``), its mass, inertia, degrees of freedom and
+    loads stay. Each body records its member: ``member`` (the prefix, which its primary series
+    "roll", "heave", "sway" take) and ``frame_x`` (m, the member's shift along x, which the loads
+    subtract from the pose, so that a spring on x keeps its rest position in the member's frame).
+    """
+    out = []
+    for b in bodies:
+        moved = dict(b)
+        moved["name"] = prefix + b["name"]
+        moved["cog"] = (float(b["cog"][0]) + float(shift[0]),) + tuple(float(c) for c in b["cog"][1:])
+        if b.get("pin") is not None:
+            moved["pin"] = (float(b["pin"][0]) + float(shift[0]),) + tuple(float(c) for c in b["pin"][1:])
+        moved["member"] = prefix + b.get("member", "")
+        moved["frame_x"] = float(b.get("frame_x", 0.0)) + float(shift[0])
+        out.append(moved)
+    return out
 
 
 @dataclass
@@ -60,6 +84,8 @@ class ComponentSpec:
                 q = np.asarray(val, dtype=float).copy()
                 q[0] += shift[0]
                 kw[key] = q
+            elif how == "bodies":
+                kw[key] = relocate_bodies(val, prefix, shift)
             else:
                 kw[key] = val
         return dataclasses.replace(self, kwargs=kw)

@@ -3,9 +3,12 @@
 One pass over the fluid particles (:mod:`warpsph.kernels.health`) reduces:
 
 - ``nonfinite``: particles with a non-finite position, velocity or density;
-- ``density``: the largest compression rho / rho0 - 1 beyond ``max_density_error`` (WCSPH keeps it
-  near (u / c0)^2, about 1 %; expansion is reported in the series but does not stop a run, because
-  isolated splash particles legitimately drift below rho0 - see docs/stability.md);
+- ``density``: the largest compression rho / rho0 - 1 beyond ``max_density_error``;
+- ``expansion``: the largest expansion 1 - rho / rho0 beyond ``max_expansion``, among the particles
+  with a full neighbourhood (Shepard sum of the lattice volumes over fluid and walls at least
+  :data:`FULL_SHEPARD_SUM`): a splash or a thinning jet legitimately loses density, the bulk does not;
+- ``speed``: the largest Mach number |v| / c0 beyond ``max_mach`` (WCSPH is weakly compressible
+  only while the flow is slow against c0: compressions grow as Mach^2, water hammer as Mach);
 - ``left_domain``: particles outside the scene's domain box (its walls' outer bounds at t = 0)
   expanded by ``margin`` (default one kernel support 2h);
 - ``crossed_wall``: particles inside the solid of a wall group (its convex pieces, moved rigidly
@@ -18,8 +21,14 @@ One pass over the fluid particles (:mod:`warpsph.kernels.health`) reduces:
   ``crossed_wall`` may never see it. Each output also records the fluid mass of every compartment
   (series ``mass.<compartment>``) and the number of particles that changed (``compartment_changes``);
 - ``dt_collapse``: the stable time step computed in any step since the last check fell below
-  ``dt_floor`` (default 1 % of the acoustic step cfl h / c0 at rest: speeds of about 100 c0 or
-  accelerations of about 10^4 c0^2 / h, only ever seen in a blow-up).
+  ``dt_floor`` (default :data:`DT_FLOOR_FRACTION` of the acoustic step cfl h / c0 at rest).
+
+The bounds are run options (:class:`warpsph.config.RunOptions`); their defaults were chosen from
+the runs of ``benchmarks/health_bounds.py`` (docs/stability.md, "Health checks"): the validation
+runs pass them with margin, the stress cases fail them. ``result.stats["health"]["bounds"]`` states
+the bounds a run used. A failure (:class:`warpsph.SimulationError`) names the check (``what``), the
+bound, the value, the first offending particle and the time; its ``bound`` and ``value``
+attributes hold the two numbers.
 
 With ``remove_lost``, particles that left the domain are removed instead: parked at rest, beyond
 the domain (see :func:`warpsph.kernels.health.park_outside`), counted in the series
@@ -39,12 +48,42 @@ from .kernels import health as health_kernels
 
 MODES = RunOptions.__dataclass_fields__["health"].metadata["choices"]
 """The health modes (declared with the run options, warpsph.config.RunOptions)."""
+BOUNDS = {"max_density_error": 0.03, "max_expansion": 0.05, "max_mach": 0.3}
+"""The default bounds of the checks (fractions; Mach |v| / c0) where the run gives none and the scene's
+case has none of its own in :data:`CASE_BOUNDS`. Chosen from ``benchmarks/health_bounds.py``
+(docs/stability.md): the validation runs without impacts on walls (the tank at rest, the ship, the
+wave flume) stay below a third of each; every validation run below 0.55 of the Mach and expansion
+bounds."""
+CASE_BOUNDS = {"dam_break": {"max_density_error": 0.08}, "sloshing": {"max_density_error": 0.10},
+               # rolled tanks whose waves hit the walls, as the sloshing tank's: its bound by analogy
+               # (not measured for these cases)
+               "impact": {"max_density_error": 0.10}, "tuned_tank": {"max_density_error": 0.10}}
+"""Bounds of a case (the package ``warpsph.cases.<case>`` whose params the scene carries) in place of
+:data:`BOUNDS`, for the flows that hit walls: a front hitting a wall at speed v is a water hammer
+rho0 c0 v that compresses the particles at the wall by about v / c0 (the dam break's front reaches
+1.5 v_max: 4 to 4.6 % measured; the sloshing tank's waves above resonance 5.5 %, at dx = 6 mm)."""
+
+
+def case_of(scene) -> str | None:
+    """The case a scene was built by (``warpsph.cases.<case>``, from the type of ``scene.params``), or None."""
+    parts = type(scene.params).__module__.split(".")
+    return parts[2] if len(parts) > 2 and parts[:2] == ["warpsph", "cases"] else None
+
+
+def default_bounds(scene) -> dict[str, float]:
+    """The bounds a run of ``scene`` checks where it is given none: :data:`BOUNDS` with the case's own."""
+    return {**BOUNDS, **CASE_BOUNDS.get(case_of(scene), {})}
 
 FIXES = {
     "nonfinite": "reduce cfl (or a fixed dt), raise c0, or switch on density diffusion (delta = 0.1) "
                  "and artificial viscosity (alpha = 0.01)",
     "density": "raise c0 (c0_factor 10 or more times the largest speed), reduce cfl or a fixed dt, or switch "
                "on density diffusion (delta = 0.1); raise max_density_error only if the compression is physical",
+    "expansion": "raise c0 (c0_factor 10 or more times the largest speed), switch on density diffusion (delta = "
+                 "0.1), or use a wall_pressure_floor of 0 (walls that pull water away); raise max_expansion only "
+                 "if the water really is under tension",
+    "speed": "raise c0 (c0 or v_max: c0_factor times the largest speed the flow reaches), or reduce cfl or a "
+             "fixed dt if the speed comes from a blow-up",
     "left_domain": "reduce cfl or a fixed dt, raise c0, make the walls higher (a closed tank), or pass "
                    "remove_lost=True to drop particles that leave",
     "crossed_wall": "use more wall layers (wall_layers), a finer dx, a smaller cfl or fixed dt, or a larger c0",
@@ -56,14 +95,27 @@ FIXES = {
 }
 
 
-def check_options(*, health: str, max_density_error: float, dt_floor: float | None):
+FULL_SHEPARD_SUM = 0.95
+"""Shepard sum sum_j V W_ij (V = dx^dim, fluid and walls) from which a particle's neighbourhood counts
+as full for the expansion check: 1 in the bulk and beside walls, about 0.5 to 0.8 in the first row
+under a free surface."""
+DT_FLOOR_FRACTION = 0.25
+"""Default ``dt_floor`` over the acoustic step cfl h / c0 at rest."""
+
+
+def check_options(*, health: str, max_density_error: float, dt_floor: float | None, max_expansion: float = 1.0,
+                  max_mach: float = 1.0):
     """ValueError naming the option, for the health options of :func:`warpsph.run`."""
     if health not in MODES:
         raise ValueError(f"health={health!r} must be one of {MODES}")
-    if not (isinstance(max_density_error, (int, float)) and np.isfinite(max_density_error) and max_density_error > 0):
-        raise ValueError(f"max_density_error={max_density_error!r} must be a positive fraction (0.05 is 5 %)")
+    for name, val in (("max_density_error", max_density_error), ("max_expansion", max_expansion)):
+        if not (isinstance(val, (int, float)) and np.isfinite(val) and val > 0):
+            raise ValueError(f"{name}={val!r} must be a positive fraction (0.05 is 5 %)")
+    if not (isinstance(max_mach, (int, float)) and np.isfinite(max_mach) and max_mach > 0):
+        raise ValueError(f"max_mach={max_mach!r} must be a positive Mach number |v| / c0 (0.3 is 30 % of c0)")
     if dt_floor is not None and not (isinstance(dt_floor, (int, float)) and np.isfinite(dt_floor) and dt_floor >= 0):
-        raise ValueError(f"dt_floor={dt_floor!r} must be a non-negative time step in seconds (None: 1 % of cfl h / c0)")
+        raise ValueError(f"dt_floor={dt_floor!r} must be a non-negative time step in seconds (None: "
+                         f"{DT_FLOOR_FRACTION:g} cfl h / c0)")
 
 
 class Health:
@@ -73,22 +125,34 @@ class Health:
         solver: the :class:`warpsph.solver.Solver`.
         mode: "stop" (raise :class:`warpsph.SimulationError` on the first failure), "count" (go on,
             counting failures in ``result.stats["health"]``) or "off".
-        max_density_error: bound on rho / rho0 - 1 of any fluid particle.
-        dt_floor: smallest stable time step allowed (s).
+        max_density_error: bound on the compression rho / rho0 - 1 of any fluid particle.
+        max_expansion: bound on the expansion 1 - rho / rho0 of a fluid particle with a full neighbourhood.
+        max_mach: bound on |v| / c0 of any fluid particle.
+            (These three: None takes :func:`default_bounds` of the scene.)
+        dt_floor: smallest stable time step allowed (s; None: ``DT_FLOOR_FRACTION`` cfl h / c0).
         remove_lost: park the particles that leave the domain instead of failing.
         margin: how far (m) beyond the domain box a particle counts as lost (default 2h).
     """
 
-    def __init__(self, solver, *, mode: str = "stop", max_density_error: float = 0.10,
+    def __init__(self, solver, *, mode: str = "stop", max_density_error: float | None = None,
+                 max_expansion: float | None = None, max_mach: float | None = None,
                  dt_floor: float | None = None, remove_lost: bool = False, margin: float | None = None):
-        check_options(health=mode, max_density_error=max_density_error, dt_floor=dt_floor)
         self.solver = solver
         m = solver.model
         sc = m.scene
         d = m.device
+        given = {"max_density_error": max_density_error, "max_expansion": max_expansion, "max_mach": max_mach}
+        self.given = sorted(k for k, v in given.items() if v is not None)
+        """The bounds the run was given; the others are :func:`default_bounds` of the scene."""
+        bounds = {**default_bounds(sc), **{k: v for k, v in given.items() if v is not None}}
+        max_density_error, max_expansion, max_mach = (bounds[k] for k in given)
+        check_options(health=mode, max_density_error=max_density_error, dt_floor=dt_floor,
+                      max_expansion=max_expansion, max_mach=max_mach)
         self.mode = mode
         self.max_density_error = float(max_density_error)
-        self.dt_floor = float(0.01 * solver.cfl * sc.h / sc.c0 if dt_floor is None else dt_floor)
+        self.max_expansion = float(max_expansion)
+        self.max_mach = float(max_mach)
+        self.dt_floor = float(DT_FLOOR_FRACTION * solver.cfl * sc.h / sc.c0 if dt_floor is None else dt_floor)
         self.remove_lost = bool(remove_lost)
         self.margin = float(2.0 * sc.h if margin is None else margin)
         if not self.margin >= 0:
@@ -105,10 +169,16 @@ class Health:
         """Per fluid particle, by scene index: 0 active, k + 1 removed into parking slot k, shape (n_fluid,)."""
         self.counts = wp.zeros(4, dtype=wp.int32, device=d)
         """[non-finite, outside, in a wall, removed so far], int32, shape (4,)."""
-        self.first = wp.zeros(4, dtype=wp.int32, device=d)
-        """First offending particle of each check [non-finite, outside, in wall, densest], shape (4,)."""
-        self.max_dev = wp.zeros(2, dtype=float, device=d)
-        """Largest |rho / rho0 - 1| and largest rho / rho0 - 1 of the active fluid, shape (2,)."""
+        self.first = wp.zeros(6, dtype=wp.int32, device=d)
+        """First offending particle of each check [non-finite, outside, in wall, densest, fastest, most
+        expanded], shape (6,)."""
+        self.max_dev = wp.zeros(4, dtype=float, device=d)
+        """Of the active fluid: largest |rho / rho0 - 1|, largest rho / rho0 - 1, largest |v| (m/s), largest
+        1 - rho / rho0 of a full neighbourhood, shape (4,)."""
+        self.full = wp.zeros(n, dtype=wp.int32, device=d)
+        """Per fluid particle (memory order): 1 if its neighbourhood is full at this check, shape (n_fluid,)."""
+        self.grid = wp.HashGrid(*m.grid_dims, device=d)
+        """Hash grid over all particles for the expansion check's Shepard sums, built at each check."""
         # the solid pieces of every wall group, flattened, in each group's frame at t = 0
         first, count, group, verts = [], [], [], []
         ref_a, ref_b = [], []
@@ -149,8 +219,9 @@ class Health:
         """Batch member of each fluid particle, by scene index (0 outside a batch), shape (n_fluid,)."""
         self.member_counts = wp.zeros((self.n_members, 3), dtype=wp.int32, device=d)
         """Per member: [non-finite, outside, in a wall] at this check, int32, shape (members, 3)."""
-        self.member_dev = wp.zeros(self.n_members, dtype=float, device=d)
-        """Per member: largest compression rho / rho0 - 1 at this check, shape (members,)."""
+        self.member_dev = wp.zeros((self.n_members, 3), dtype=float, device=d)
+        """Per member at this check: largest compression rho / rho0 - 1, largest |v| (m/s), largest
+        expansion 1 - rho / rho0 of a full neighbourhood, shape (members, 3)."""
         self.member_failures: list[dict[str, int]] = [{} for _ in range(self.n_members)]
         """Per batch member: number of output times at which each check failed for its own particles."""
         self.first_failure: str | None = None
@@ -188,9 +259,14 @@ class Health:
                           self.piece_first, self.piece_count, self.piece_group, self.verts, self.n_pieces,
                           self.ref_a, self.ref_a0, self.rotation, float(self.depth), self.counts, self.first,
                           self.max_dev, self.member, self.member_counts, self.member_dev], device=d)
-        wp.launch(health_kernels.locate_density_extreme, dim=m.n_fluid,
-                  inputs=[state.x, state.rho, s.fluid_ids, self.parked, m.params, self.max_dev, self.first],
-                  device=d)
+        self.grid.build(state.x, m.cell)
+        wp.launch(health_kernels.measure_expansion, dim=m.n_fluid,
+                  inputs=[self.grid.id, state.x, state.v, state.rho, s.fluid_ids, self.parked, m.params,
+                          float(m.scene.dx ** m.dim), FULL_SHEPARD_SUM, self.member, self.full, self.max_dev,
+                          self.member_dev], device=d)
+        wp.launch(health_kernels.locate_extremes, dim=m.n_fluid,
+                  inputs=[state.x, state.v, state.rho, s.fluid_ids, self.parked, self.full, m.params, self.max_dev,
+                          self.first], device=d)
         counts = self.counts.numpy()
         first = self.first.numpy()
         if self.remove_lost:
@@ -209,9 +285,12 @@ class Health:
         clock = s.clock.numpy()
         dt_min = float(clock[4])
         s.clock.assign(np.concatenate([clock[:4], [np.inf]]))
-        i_dense = int(first[3])
-        compression = float(self.max_dev.numpy()[1])
+        i_dense, i_fast, i_expanded = int(first[3]), int(first[4]), int(first[5])
+        dev = self.max_dev.numpy()
+        compression, mach, expansion = float(dev[1]), float(dev[2] / m.scene.c0), max(float(dev[3]), 0.0)
         row["max_compression"] = compression
+        row["max_expansion"] = expansion
+        row["max_mach"] = mach
         row["particles_lost"] = float(lost)
         row["particles_in_wall"] = float(counts[2])
         row["min_stable_dt"] = dt_min
@@ -220,35 +299,50 @@ class Health:
         found = []
         if counts[0] > 0:
             found.append(("nonfinite", int(first[0]),
-                          f"{int(counts[0])} fluid particles have a non-finite position, velocity or density"))
+                          f"{int(counts[0])} fluid particles have a non-finite position, velocity or density", 0, int(counts[0])))
         if counts[2] > 0:
             i = int(first[2])
             found.append(("crossed_wall", i, f"{int(counts[2])} fluid particles crossed into a wall "
-                                             f"(more than dx/2 inside the solid of {self._group_near(state, i)})"))
+                                             f"(more than dx/2 inside the solid of {self._group_near(state, i)})",
+                          0, int(counts[2])))
         if n_moved > 0:
             _, _, group = self.compartments.crossing(int(s.fluid_ids.numpy()[i_moved]))
             through = f"wall group {group!r}" if group else "a wall"
             found.append(("crossed_compartment", i_moved, f"{n_moved} fluid particles changed compartment since the "
-                                                          f"last output (the first through the walls of {through})"))
+                                                          f"last output (the first through the walls of {through})",
+                          0, n_moved))
         if compression > self.max_density_error:
             found.append(("density", i_dense, f"the fluid is compressed by {100 * compression:.3g} % (rho / rho0 - 1), "
-                                              f"beyond max_density_error = {100 * self.max_density_error:.3g} %"))
+                                              f"beyond max_density_error = {100 * self.max_density_error:.3g} %",
+                          self.max_density_error, compression))
+        if expansion > self.max_expansion:
+            found.append(("expansion", i_expanded, f"the bulk of the fluid is expanded by {100 * expansion:.3g} % "
+                                                   f"(1 - rho / rho0, a particle with a full neighbourhood), beyond "
+                                                   f"max_expansion = {100 * self.max_expansion:.3g} %",
+                          self.max_expansion, expansion))
+        if mach > self.max_mach:
+            found.append(("speed", i_fast, f"a fluid particle moves at Mach {mach:.3g} (|v| = {float(dev[2]):.3g} m/s, "
+                                           f"c0 = {m.scene.c0:.3g} m/s), beyond max_mach = {self.max_mach:.3g}",
+                          self.max_mach, mach))
         if counts[1] > 0 and not self.remove_lost:
             found.append(("left_domain", int(first[1]),
                           f"{int(counts[1])} fluid particles left the domain box "
-                          f"{self.lo[:m.dim].round(4).tolist()} - {self.hi[:m.dim].round(4).tolist()} m"))
+                          f"{self.lo[:m.dim].round(4).tolist()} - {self.hi[:m.dim].round(4).tolist()} m", 0,
+                          int(counts[1])))
         if dt_min < self.dt_floor:
             found.append(("dt_collapse", None, f"the stable time step collapsed to {dt_min:.3g} s, below "
-                                               f"dt_floor = {self.dt_floor:.3g} s, since the last output"))
+                                               f"dt_floor = {self.dt_floor:.3g} s, since the last output",
+                          self.dt_floor, dt_min))
         if self.n_members > 1:
             self._count_members(row, found, dt_min, member_moved)
         if not found:
             return None
-        for what, _, _ in found:
+        for what, *_ in found:
             self.failures[what] = self.failures.get(what, 0) + 1
-        what, i, text = found[0]
+        what, i, text, bound, value = found[0]
         also = "; ".join(f[2] for f in found[1:])
         fail = self._error(what, t, step, i, state, text, also)
+        fail.bound, fail.value = bound, value
         if self.first_failure is None:
             self.first_failure = str(fail)
         return fail if self.mode == "stop" else None
@@ -257,9 +351,12 @@ class Health:
         """Each batch member's own failures at this check, and its health series "s{k}/..."."""
         mc = self.member_counts.numpy()
         dev = self.member_dev.numpy()
+        c0 = self.solver.model.scene.c0
         for k in range(self.n_members):
             pre = prefix(k)
-            row[pre + "max_compression"] = float(dev[k])
+            row[pre + "max_compression"] = float(dev[k, 0])
+            row[pre + "max_mach"] = float(dev[k, 1] / c0)
+            row[pre + "max_expansion"] = max(float(dev[k, 2]), 0.0)
             row[pre + "particles_in_wall"] = float(mc[k, 2])
             own = []
             if mc[k, 0] > 0:
@@ -268,8 +365,12 @@ class Health:
                 own.append("crossed_wall")
             if moved[k] > 0:
                 own.append("crossed_compartment")
-            if dev[k] > self.max_density_error:
+            if dev[k, 0] > self.max_density_error:
                 own.append("density")
+            if dev[k, 2] > self.max_expansion:
+                own.append("expansion")
+            if dev[k, 1] / c0 > self.max_mach:
+                own.append("speed")
             if mc[k, 1] > 0 and not self.remove_lost:
                 own.append("left_domain")
             if dt_min < self.dt_floor:
@@ -318,9 +419,19 @@ class Health:
         msg += f"; likely fix: {fix}"
         return SimulationError(msg, time=t, step=step, what=what, where=where, fix=fix)
 
+    def bounds(self) -> dict[str, float]:
+        """The bounds of the checks this run uses, by option name (dt_floor in s, the others fractions)."""
+        return {"max_density_error": self.max_density_error, "max_expansion": self.max_expansion,
+                "max_mach": self.max_mach, "dt_floor": self.dt_floor,
+                "from": f"given: {', '.join(self.given) or 'none'}; others the defaults of "
+                        + (f"case {case_of(self.solver.model.scene)!r}" if case_of(self.solver.model.scene)
+                           in CASE_BOUNDS else "every scene") + " (warpsph.sim.health.default_bounds)"}
+
     def stats(self) -> dict:
         """Summary for ``result.stats``."""
         out = {"mode": self.mode, "failures": dict(self.failures), "first_failure": self.first_failure,
+               "bounds": self.bounds(),
+               # the keys of before the bounds were gathered, kept for the readers of older summaries
                "max_density_error": self.max_density_error, "dt_floor": self.dt_floor}
         if self.n_members > 1:
             out["member_failures"] = [dict(f) for f in self.member_failures]

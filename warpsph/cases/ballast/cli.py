@@ -56,6 +56,7 @@ def _scene_kwargs(a) -> dict:
         raise ValueError(f"--heel-deg {a.heel_deg} must lie strictly between -90 and 90 (degrees)")
     kw["heel"] = math.radians(a.heel_deg)
     kw["flap"] = not a.no_flap
+    kw["thicken_walls"] = a.thicken_walls
     return kw
 
 
@@ -65,6 +66,9 @@ def _ship_args(p):
     g.add_argument("--heel-deg", type=float, default=0.0,
                    help="initial heel of the hull about G in degrees, CCW positive like the roll series (default 0)")
     g.add_argument("--no-flap", action="store_true", help="calm water: the flap stays a fixed wall")
+    g.add_argument("--thicken-walls", action="store_true",
+                   help="at a dx too coarse for the hull's walls (above 0.01 m at h = 1.3 dx), run the ship with the "
+                        "walls thickened to what dx holds, another ship, reported in the JSON and CSV (default: refuse)")
 
 
 @command("ballast", "ship carrying ballast water in waves (paper 3.2): roll, heave, sway, capsize time")
@@ -91,8 +95,7 @@ def cmd_ballast(argv):
                   "hydrostatic_moment0": scene.params.hydrostatic_moment0,
                   "moment0": float(res.series["hull.moment"][0]), "max_abs_roll_deg": float(np.degrees(np.max(np.abs(roll)))),
                   "final_roll_deg": float(np.degrees(roll[-1])), "capsized_at": res.capsized_at,
-                  "capsized_at_means": CAPSIZE_NOTE,
-                  "GM": scene.params.hydrostatics.GM, "GM_solid": scene.params.hydrostatics.GM_solid})
+                  "capsized_at_means": CAPSIZE_NOTE, **scene.params.report()})
 
 
 @command("ballast-sweep", "the paper's ballast study: table (case x H) and figs. 10 and 11", kind="sweep")
@@ -110,10 +113,14 @@ def cmd_ballast_sweep(argv):
     p.add_argument("--scheduler", default=None, metavar="ADDRESS", help=(
         "run on the Dask cluster at ADDRESS (tcp://host:8786): one run per worker, its device from the "
         "worker's WARPSPH_DEVICE"))
+    p.add_argument("--batch", type=int, default=0, metavar="N", help=(
+        "run N ships at once as one batched scene, one set of launches per step (fills a GPU that one ship leaves "
+        "idle; each ship's series, health and capsize time its own; not with --jobs, --scheduler or --usd); "
+        "default 0: one by one"))
     p.add_argument("--snapshot-dt", type=float, default=2.0, help="fig. 11 snapshot interval in s (default 2)")
     p.add_argument("--time-budget", type=float, default=None, help="start no run after this many seconds")
     add_common(p, t_end=10.0, dx=0.01, kind="sweep", output_dt_help=f"default {OUTPUT_DT}",
-               csv_help="the table, a row per run as it ends (default OUT/ballast_table.csv)")
+               csv_help="the table, a row per run as it ends (default OUT/ballast_table.csv)", usd_fields="{case}, {H}")
     _ship_args(p)
     physics_args(p, defaults=PHYSICS_DEFAULTS)
     a = p.parse_args(argv)
@@ -124,7 +131,7 @@ def cmd_ballast_sweep(argv):
         raise ValueError(f"--cases {a.cases!r} must be a comma list of 1, 2 and 3") from None
     Hs = check_heights(_heights(a.Hs))
     table = a.csv or os.path.join(a.out, "ballast_table.csv")
-    sweep_outputs(a, one_run="ballast --case C --H H")
+    usd = sweep_outputs(a)
     scene_kwargs = _scene_kwargs(a)
     done = []
 
@@ -135,6 +142,11 @@ def cmd_ballast_sweep(argv):
     snaps = {(c, max(Hs)): a.snapshot_dt for c in (2, 3) if c in cases}
     if a.scheduler and a.jobs > 1:
         raise ValueError("--jobs and --scheduler exclude each other: the cluster at --scheduler has its own workers")
+    if a.batch < 0:
+        raise ValueError(f"--batch {a.batch} must be a number of ships run together (0 or 1: one by one)")
+    if a.batch > 1 and (a.scheduler or a.jobs > 1):
+        raise ValueError(f"--batch {a.batch} excludes --jobs and --scheduler: a batch runs its ships together in this "
+                         "process; give one of them")
     executor = None
     if a.scheduler or a.jobs > 1:
         executor = make_executor(a.scheduler or a.jobs, device=a.device)
@@ -142,7 +154,7 @@ def cmd_ballast_sweep(argv):
         sweep = study.ballast(cases, Hs, dx=a.dx, device=a.device, t_end=a.t_end, output_dt=a.output_dt or OUTPUT_DT,
                               csv=table, series_dir=os.path.join(a.out, "runs"), scene_kwargs=scene_kwargs,
                               snapshots=snaps, executor=executor, echo=echo, time_budget=a.time_budget, cfl=a.cfl,
-                              progress=not a.quiet)
+                              progress=not a.quiet, batch=a.batch if a.batch > 1 else 0, **usd)
     finally:
         if executor:
             executor.close()

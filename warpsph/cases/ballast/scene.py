@@ -28,8 +28,8 @@ from ...features.moving_walls.spec import prescribed_rotation
 from ...scene import Scene, SceneBuilder, geometry
 from ..params import CaseParams
 from .analysis import Hydrostatics, hydrostatics, righting_lever
-from .ship import (FlapSpec, ShipMass, ShipSpec, TankSpec, ballast_tanks, check_cog_height, resolve_walls, ship_mass,
-                   ship_spec)
+from .ship import (FlapSpec, ShipMass, ShipSpec, TankSpec, ballast_tanks, check_cog_height, resolve_walls,
+                   separating_layers, ship_mass, ship_spec, smallest_dx_for_hull_walls)
 
 
 @dataclass(frozen=True)
@@ -47,7 +47,8 @@ class BallastShipParams(CaseParams):
     ship: ShipSpec
     """The ship as built: the reference with the overrides, walls wet on both sides thickened."""
     thickened_walls: dict[str, tuple[float, float]]
-    """{"section.name": (given, used)} of the walls thickened for the resolution (m)."""
+    """{"section.name": (given, used)} of the walls thickened for the resolution (m): the bulkheads
+    whenever dx cannot hold them, the hull's walls only when asked (``thicken_walls=True``)."""
     masses: ShipMass
     """Hull, ballast water and total mass (kg/m), upright draft (m)."""
     hydrostatics: Hydrostatics
@@ -64,6 +65,15 @@ class BallastShipParams(CaseParams):
     """x of the free-surface elevation probes ``eta_X`` (m from the flap)."""
     wall_pressure_floor: float | None
     """Smallest wall pressure of the Adami extrapolation (Pa); None: none."""
+
+    def report(self) -> dict:
+        """What every report of a run states about the ship as built (the JSON summary of ``warpsph
+        ballast``, the notes of the series CSV; USD stages carry the whole of ``scene.params``): the
+        walls thickened for the resolution, the thicknesses used (m) and the hydrostatics they give."""
+        h = self.hydrostatics
+        return {"thickened_walls": {k: [float(a), float(b)] for k, (a, b) in self.thickened_walls.items()},
+                "hull_wall": self.ship.hull.wall, "bulkhead_thickness": self.ship.ballast.bulkhead_thickness,
+                "draft": h.draft, "KG": h.KG, "GM": h.GM, "GM_solid": h.GM_solid}
 
 
 @dataclass(frozen=True)
@@ -211,7 +221,7 @@ def _heeled_sea(b: SceneBuilder, p: ShipSpec, cog, heel: float, H: float, flap_m
 
 def ballast_ship(case: int = 1, H: float = 0.5, dx: float | None = None, *, heel: float = 0.0, flap: bool = True,
                  wall_pressure_floor: float | None = 0.0, params: ShipSpec | dict | None = None,
-                 c0: float | None = None,
+                 c0: float | None = None, thicken_walls: bool = False,
                  probes=(2.0, 2.5, 3.0), **physics) -> Scene:
     """The paper's 2D ship in the flap wave tank, ``case`` 1, 2 or 3, G ``H`` m above the keel.
 
@@ -219,6 +229,15 @@ def ballast_ship(case: int = 1, H: float = 0.5, dx: float | None = None, *, heel
     overrides of ``assets/ballast_ship.json`` (nested dicts) or a whole
     :class:`warpsph.cases.ballast.ship.ShipSpec`; ``probes``: x of the free-surface elevation probes
     ``eta_X`` (m from the flap); ``physics`` goes to :class:`warpsph.SceneBuilder`.
+
+    Walls wet on both sides need :func:`warpsph.cases.ballast.ship.separating_layers` particle
+    layers (4 at h = 1.3 dx). A ``dx`` too coarse for the hull's walls (``hull.wall``, 0.04 m: dx
+    above 0.01 m) is refused with a ValueError naming the largest dx that holds them, because
+    thicker walls make another ship (at dx = 0.04 m the walls become 0.16 m and GM of case 2 at
+    H = 0.5 m -0.064 m instead of -0.157 m); ``thicken_walls=True`` builds that other ship, and
+    every report carries it (``scene.params.thickened_walls``, :meth:`BallastShipParams.report`).
+    Bulkheads too thin for ``dx`` are always thickened (the reference's 0.02 m become 0.04 m at
+    dx = 0.01 m) and listed in ``thickened_walls``.
 
     ``heel`` (rad, CCW positive like the series ``roll``, abs(heel) < pi/2): the hull starts
     rotated by ``heel`` about G, at rest, G at the height where it displaces its mass (Archimedes at
@@ -249,8 +268,15 @@ def ballast_ship(case: int = 1, H: float = 0.5, dx: float | None = None, *, heel
     if not isinstance(flap, bool):
         raise ValueError(f"flap={flap!r} must be True (the flap makes waves) or False (calm water, fixed flap)")
     H = check_cog_height(H, p)
+    if not isinstance(thicken_walls, bool):
+        raise ValueError(f"thicken_walls={thicken_walls!r} must be True (thicken the hull's walls to what dx can "
+                         "hold) or False (refuse a dx that cannot hold them)")
+    ballast_tanks(case, p)  # a wrong case is named before any question of resolution
     b, dx = _builder(dx, p, c0, dict(physics, wall_pressure_floor=wall_pressure_floor))
+    drawn = p
     p, thickened = resolve_walls(p, b.dx, b.h)
+    if "hull.wall" in thickened and not thicken_walls:
+        raise ValueError(_thin_hull_message(case, H, drawn, p, b))
     hull, tank = p.hull, p.tank
     tanks = ballast_tanks(case, p)
     masses = ship_mass(case, p, b.rho0)
@@ -313,6 +339,19 @@ def ballast_ship(case: int = 1, H: float = 0.5, dx: float | None = None, *, heel
         hydrostatic_moment0=-gz * masses.total * b.g * math.copysign(1.0, heel) if heel else 0.0,
         probes=tuple(float(x) for x in probes), wall_pressure_floor=wall_pressure_floor)
     return b.build().replace(params=params)
+
+
+def _thin_hull_message(case: int, H: float, drawn: ShipSpec, built: ShipSpec, b: SceneBuilder) -> str:
+    """Why a dx that cannot hold the hull's walls is refused, and the two ways out."""
+    ratio = b.h / b.dx
+    layers = separating_layers(b.dx, b.h)
+    gm_drawn = hydrostatics(case, H, params=drawn, rho0=b.rho0).GM
+    gm_built = hydrostatics(case, H, params=built, rho0=b.rho0).GM
+    return (f"dx={b.dx:g} m cannot hold the hull's walls: hull.wall = {drawn.hull.wall:g} m, wet on both sides, needs "
+            f"{layers} particle layers at h = {ratio:g} dx, so they would become {built.hull.wall:g} m thick, another "
+            f"ship (case {case}, H = {H:g} m: GM {gm_built:.3f} m instead of {gm_drawn:.3f} m); use "
+            f"dx <= {smallest_dx_for_hull_walls(drawn, ratio):g} m, or pass thicken_walls=True (CLI --thicken-walls) "
+            f"to run the ship with {built.hull.wall:g} m walls")
 
 
 def wave_flume(dx: float | None = None, *, params: ShipSpec | dict | None = None, c0: float | None = None,

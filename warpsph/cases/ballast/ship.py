@@ -315,6 +315,12 @@ def resolve_walls(p: ShipSpec, dx: float, h: float) -> tuple[ShipSpec, dict[str,
     return dataclasses.replace(p, hull=hull, ballast=ballast), changed
 
 
+def smallest_dx_for_hull_walls(p: ShipSpec, h_factor: float) -> float:
+    """The largest dx (m) at which the hull's walls keep their thickness ``hull.wall``: they must
+    hold :func:`separating_layers` layers, a number that depends on h / dx only."""
+    return p.hull.wall / separating_layers(1.0, h_factor)
+
+
 def check_cog_height(H, spec: ShipSpec, *, what: str = "H") -> float:
     """The height of G above the keel (m), checked: inside the hull, between the keel and the deck
     (ValueError naming ``what`` otherwise). The one check of the scene, the analysis and the CLI."""

@@ -22,8 +22,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ...io.paths import per_run_paths
 from ...parallel import is_warpsph_executor, run_futures, run_sweep
 from ...runtime.run import run
+from .batched import run_batched_ships
 from .flume import run_flume  # noqa: F401 (named by warpsph.sweeps)
 from .heel import heel_check  # noqa: F401 (named by warpsph.sweeps)
 from .plots import plot_flume, plot_heel_check, plot_righting_levers, plot_roll, plot_snapshots  # noqa: F401
@@ -82,9 +84,10 @@ class _Snapshots:
     def write(self, frame):
         x = frame.x
         q = frame.body_q
+        # np.array copies the pose: on the CPU body_q's NumPy view is the live device memory
         self.frames[round(frame.t, 9)] = {"fluid": x[:self.n_fluid, :2].astype(np.float32),
                                           "hull": x[self.hull, :2].astype(np.float32),
-                                          "pose": None if q is None else np.asarray(q[0], dtype=float)}
+                                          "pose": None if q is None else np.array(q[0], dtype=float)}
 
     def close(self):
         pass
@@ -108,6 +111,26 @@ def run_ballast(case: int, H: float, dx: float | None = None, device: str = "cpu
         with open(stats_json, "w") as f:
             json.dump({"row": record.row, "stats": stats}, f, indent=2, default=float)
     return record
+
+
+def run_ballast_batch(pairs, dx: float | None = None, device: str = "cpu", *, series_dir: str | None = None,
+                      **kwargs) -> tuple[list[BallastRun], list]:
+    """Several (case, H) ships as one batched run (:func:`warpsph.cases.ballast.batched.run_batched_ships`,
+    same keywords): (a :class:`BallastRun` per member that finished, the failures of the others).
+    ``series_dir``: each member's series and stats as :func:`ballast` writes a solo run's."""
+    members, failures = run_batched_ships(pairs, dx, device, series_dir=series_dir, **kwargs)
+    runs = []
+    for c, h, scene, res, frames in members:
+        stats = {k: v for k, v in res.stats.items() if isinstance(v, (int, float, str, list, dict, type(None)))}
+        stats["hydrostatics"] = dataclasses.asdict(scene.params.hydrostatics)
+        stats["thickened_walls"] = dict(scene.params.thickened_walls)
+        record = BallastRun(case=c, H=float(h), times=res.times, roll=res.series["roll"], heave=res.series["heave"],
+                            sway=res.series["sway"], capsized_at=res.capsized_at, stats=stats, snapshots=frames)
+        if series_dir:
+            with open(os.path.join(series_dir, f"case{c}_H{h:g}.json"), "w") as f:
+                json.dump({"row": record.row, "stats": stats}, f, indent=2, default=float)
+        runs.append(record)
+    return runs, failures
 
 
 def _run_job(kwargs: dict) -> BallastRun:
@@ -150,7 +173,7 @@ class BallastSweep:
 def ballast(cases=(1, 2, 3), Hs=(0.25, 0.375, 0.5, 0.625), dx: float | None = None, device: str = "cpu", *,
             t_end: float = 10.0, output_dt: float = 0.02, csv: str | None = None, series_dir: str | None = None,
             scene_kwargs: dict | None = None, snapshots: dict | None = None, executor=None, echo=None,
-            time_budget: float | None = None, **run_kwargs) -> BallastSweep:
+            time_budget: float | None = None, usd: str | None = None, batch: int = 0, **run_kwargs) -> BallastSweep:
     """The ballast ship for every case in ``cases`` and every H in ``Hs`` (m).
 
     ``dx`` (m, default the reference 0.01); ``scene_kwargs`` go to
@@ -161,8 +184,20 @@ def ballast(cases=(1, 2, 3), Hs=(0.25, 0.375, 0.5, 0.625), dx: float | None = No
     process pool; on one GPU several small runs share the device), or anything
     :func:`warpsph.parallel.make_executor` takes (workers, ``"local"``, a Dask address): one run
     per device, failed runs retried then listed in ``failures``. ``time_budget`` (s): start no run
-    after this much wall time.
+    after this much wall time. ``usd``: one USD stage per run, a folder (``case<C>_H<H>.usdc``
+    there) or a path pattern with ``{case}`` and ``{H}`` (``"out/ship_{case}_{H:g}.usdc"``), every
+    path checked before the first run; ``usd_dt`` and ``usd_options`` go to each run.
+    ``batch``: run that many ships at once as one batched scene
+    (:func:`run_ballast_batch`: one set of launches per step, for a
+    GPU that one ship leaves idle; each member's series, health and capsize time its own; a member
+    whose health check fails is listed in ``failures``); 0 or 1: one by one. Not with ``executor``
+    or ``usd``.
     """
+    if isinstance(batch, bool) or not isinstance(batch, int) or batch < 0:
+        raise ValueError(f"batch={batch!r} must be a number of ships run together (0 or 1: one by one)")
+    if batch > 1 and (executor is not None or usd):
+        raise ValueError(f"batch={batch} with {'executor' if executor is not None else 'usd'}: a batch runs its ships "
+                         "in this process as one scene (no stage per ship); leave one of them out")
     cases = [int(c) for c in np.atleast_1d(cases)]
     Hs = [float(h) for h in np.atleast_1d(Hs)]
     for c in cases:
@@ -173,13 +208,15 @@ def ballast(cases=(1, 2, 3), Hs=(0.25, 0.375, 0.5, 0.625), dx: float | None = No
     if series_dir:
         os.makedirs(series_dir, exist_ok=True)
     snapshots = {(int(c), float(h)): float(dt) for (c, h), dt in (snapshots or {}).items()}
+    pairs_named = [(f"case{c}_H{h:g}", {"case": c, "H": h}) for h in Hs for c in cases]
+    stages = dict(zip([(c, h) for h in Hs for c in cases], per_run_paths(usd, pairs_named))) if usd else {}
 
     def job(c, h):
         stem = os.path.join(series_dir, f"case{c}_H{h:g}") if series_dir else None
         return dict(case=c, H=h, dx=dx, device=device, t_end=t_end, output_dt=output_dt, scene_kwargs=scene_kwargs,
                     series_csv=stem + ".csv" if stem else None, stats_json=stem + ".json" if stem else None,
                     snapshot_dt=next((dt for (cc, hh), dt in snapshots.items() if cc == c and abs(hh - h) < 1e-9),
-                                     None), **run_kwargs)
+                                     None), **({"usd": stages[(c, h)]} if stages else {}), **run_kwargs)
 
     # the runs whose outcome the paper states most sharply first, so a cut-short sweep keeps them
     pairs = sorted(((c, h) for h in Hs for c in cases), key=lambda p: (-p[1], p[0]))
@@ -204,7 +241,19 @@ def ballast(cases=(1, 2, 3), Hs=(0.25, 0.375, 0.5, 0.625), dx: float | None = No
         def out_of_time():
             return time_budget is not None and time.perf_counter() - start > time_budget
 
-        if executor is None:
+        if batch > 1:
+            for g in range(0, len(pairs), batch):
+                group = pairs[g:g + batch]
+                if out_of_time():
+                    skipped.extend(group)
+                    continue
+                got, lost = run_ballast_batch(group, dx, device, t_end=t_end, output_dt=output_dt,
+                                              scene_kwargs=scene_kwargs, series_dir=series_dir, snapshots=snapshots,
+                                              **run_kwargs)
+                for r in got:
+                    done(r)
+                failures.extend(lost)
+        elif executor is None:
             for c, h in pairs:
                 if out_of_time():
                     skipped.append((c, h))

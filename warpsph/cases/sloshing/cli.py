@@ -11,7 +11,7 @@ from ...analysis.sloshing import fit_moment
 from ...config import RunOptions
 from ...parallel import make_executor
 from ...runtime.run import run
-from ..commands import (add_common, add_usd_refusal, command, emit, physics_args, physics_kwargs, positive_float,
+from ..commands import (add_common, add_sweep_usd, command, emit, physics_args, physics_kwargs, positive_float,
                         positive_int, progress_line, refuse_short_run, run_kwargs, summary, sweep_outputs)
 from . import plots, study
 from .scene import sloshing_tank
@@ -142,7 +142,7 @@ def cmd_slosh_sweep(argv):
         "run the frequencies N at a time as one batched scene on the device (0: one run each; "
         "members share c0 and dt)"))
     p.add_argument("--quiet", action="store_true", help="no progress and no per-run lines on stderr")
-    add_usd_refusal(p)
+    add_sweep_usd(p, fields="{omega}")
     _tank_args(p)
     physics_args(p, defaults=PHYSICS_DEFAULTS)
     a = p.parse_args(argv)
@@ -153,7 +153,7 @@ def cmd_slosh_sweep(argv):
     refuse_short_run(a.periods, a.skip_periods + 1.0, flag="--periods", unit="periods",
                      what=f"the fits of eqs. 17-18 ({a.skip_periods:g} skipped + 1 roll periods)")
     csv = a.csv or (os.path.join(a.out, "sloshing_sweep.csv") if a.out else None)
-    sweep_outputs(a, one_run="slosh --omega W")
+    usd = sweep_outputs(a)
     series_dir = os.path.join(a.out or ".", "series") if a.series else None
     done = []
 
@@ -174,7 +174,8 @@ def cmd_slosh_sweep(argv):
         sw = study.sloshing(omegas, a.dx, a.device, periods=a.periods, skip_periods=a.skip_periods,
                              samples_per_period=a.samples_per_period, csv=csv, series_dir=series_dir,
                              scene_kwargs=_scene_kwargs(a), executor=executor, echo=echo, cfl=a.cfl,
-                             health=a.health, batch=a.batch if a.batch > 1 else False, progress=not a.quiet)
+                             health=a.health, batch=a.batch if a.batch > 1 else False, progress=not a.quiet,
+                             **usd)
     finally:
         if executor:
             executor.close()
@@ -189,6 +190,7 @@ def cmd_slosh_sweep(argv):
           "omega": tb["omega"].tolist(), "amplitude_1": tb["amplitude_1"].tolist(),
           "phase_lag_1_deg": [math.degrees(v) for v in tb["phase_lag_1"]],
           "second_omega": tb["second_omega"].tolist(), "wall_seconds_total": float(sum(tb["wall_seconds"])),
-          "failed_omega": [f.task["omega"] for f in sw.failures], "skipped_omega": sw.skipped})
+          "failed_omega": [f.task["omega"] for f in sw.failures], "skipped_omega": sw.skipped,
+          "usd": [r.row.get("usd") for r in sw.runs] if usd else None})
     if sw.failures:
         sys.exit(1)

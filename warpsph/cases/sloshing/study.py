@@ -22,6 +22,7 @@ from ... import parallel as _executors
 from ...analysis.sloshing import fit_moment
 from ...errors import SimulationError
 from ...io.csv import write_series
+from ...io.paths import per_run_paths
 from ...runtime import batch
 from ...runtime.run import run
 from .plots import plot_moment_fit, plot_sloshing_sweep
@@ -156,6 +157,8 @@ def run_sloshing(omega: float, dx: float, device: str = "cpu", *, periods: float
         fit1, fit2, columns = _fits(res, omega, skip_periods)
         row.update(columns)
     row["total_seconds"] = time.perf_counter() - start
+    if run_kwargs.get("usd"):
+        row["usd"] = run_kwargs["usd"]
     return SloshingRun(row=row, times=res.times, roll=res.series["roll"], moment=res.series["moment"],
                        fit1=fit1, fit2=fit2)
 
@@ -225,7 +228,8 @@ def _fits(res, omega: float, skip_periods: float):
 def sloshing(omegas, dx: float = 0.002, device: str = "cpu", *, periods: float = 5.0, skip_periods: float = 1.0,
              samples_per_period: int = 40, csv: str | None = None, series_dir: str | None = None,
              scene_kwargs: dict | None = None, executor=None, echo=None, time_budget: float | None = None,
-             coverage_first: bool = False, batch: bool | int = False, **run_kwargs) -> SloshingSweep:
+             coverage_first: bool = False, batch: bool | int = False, usd: str | None = None,
+             **run_kwargs) -> SloshingSweep:
     """Forced-roll sloshing at every ``omegas`` (rad/s; an array, or a string "1:10:0.25" / "2,4,8").
 
     Each run lasts ``periods`` roll periods (5, as in the paper), records ``samples_per_period``
@@ -245,6 +249,9 @@ def sloshing(omegas, dx: float = 0.002, device: str = "cpu", *, periods: float =
     ``batch``: run the frequencies together as batched scenes (:func:`run_sloshing_batch`), all
     of them at once (``True``) or in groups of that many (an int), grouped by similar duration;
     the sequential path only (with ``executor`` each worker runs single frequencies).
+    ``usd``: one USD stage per run, a folder (``omega_<value>.usdc`` there) or a path pattern with
+    ``{omega}`` (``"out/slosh_{omega:g}.usdc"``); every path is checked before the first run
+    (:func:`warpsph.io.paths.per_run_paths`); ``usd_dt`` and ``usd_options`` go to each run.
     """
 
     if isinstance(omegas, str):
@@ -256,6 +263,13 @@ def sloshing(omegas, dx: float = 0.002, device: str = "cpu", *, periods: float =
         raise ValueError(f"periods={periods} must exceed skip_periods={skip_periods}")
     if samples_per_period < 8:
         raise ValueError(f"samples_per_period={samples_per_period} must be at least 8")
+    stages = {}
+    if usd:
+        if batch:
+            raise ValueError(f"usd={usd!r} with batch={batch!r}: a stage per run needs one run per frequency; "
+                             "leave batch off to write the stages")
+        runs_named = [(f"omega_{w:g}", {"omega": w}) for w in omegas.tolist()]
+        stages = dict(zip(omegas.tolist(), per_run_paths(usd, runs_named)))
     if series_dir:
         os.makedirs(series_dir, exist_ok=True)
     sk = dict(scene_kwargs or {})
@@ -265,8 +279,10 @@ def sloshing(omegas, dx: float = 0.002, device: str = "cpu", *, periods: float =
 
     def job_args(w):
         series_csv = os.path.join(series_dir, f"omega_{w:g}.csv") if series_dir else None
+        stage = {"usd": stages[float(w)]} if stages else {}
         return dict(omega=float(w), dx=dx, device=device, periods=periods, skip_periods=skip_periods,
-                    samples_per_period=samples_per_period, scene_kwargs=sk, series_csv=series_csv, **run_kwargs)
+                    samples_per_period=samples_per_period, scene_kwargs=sk, series_csv=series_csv, **stage,
+                    **run_kwargs)
 
     if time_budget is not None and not time_budget > 0:
         raise ValueError(f"time_budget={time_budget} must be a positive number of seconds (or None)")

@@ -1,5 +1,6 @@
 """``warpsph waves``: a flap or piston wave flume, wave heights at the probes against linear theory;
-``warpsph standing-wave``: the decay of a standing wave in a closed tank."""
+``warpsph standing-wave``: the decay of a standing wave in a closed tank; ``warpsph waves-box``: a
+floating box in the Ren et al. (2015) or Hadzic et al. (2005) flume, its motions against the records."""
 
 from __future__ import annotations
 
@@ -12,6 +13,8 @@ from ...features.moving_walls.paddle import WaveMaker
 from ...runtime.run import run
 from ..commands import add_common, command, physics_args, physics_kwargs, refuse_short_run, run_kwargs, summary
 from .analysis import height_decay, probe_heights, probe_windows
+from .boxes import compare, hadzic_box_flume, ren2015_box_flume
+from .scheme import WAVE_SCHEME
 from .scene import wave_flume
 from .standing import decay, standing_wave_tank
 
@@ -73,12 +76,12 @@ def cmd_waves(argv):
     r.add_argument("--record-noise", type=float, default=None, help="rms noise of the record: smooth it to that (default: interpolate)")
     r.add_argument("--record-time-shift", type=float, default=0.0, help="run time t is record time t + shift (s)")
     add_common(p, t_end=8.0, dx=0.02, output_dt_help="default a fortieth of the wave period, or 0.025 s for a record")
-    physics_args(p)
+    physics_args(p, defaults=WAVE_SCHEME)
     a = p.parse_args(argv)
     maker = maker_from_args(a)
     scene = wave_flume(a.dx, maker=maker, depth=a.depth, length=a.length, wall_height=a.wall_height,
                        damping_length=a.damping_length, damping_rate=a.damping_rate, probes=a.probes,
-                       **physics_kwargs(a))
+                       **physics_kwargs(a, defaults=WAVE_SCHEME))
     if maker.record is not None:
         maker.record.covers(a.t_end)
     else:
@@ -121,11 +124,11 @@ def cmd_standing_wave(argv):
     p.add_argument("--amplitude", type=float, default=0.023, help="elevation amplitude at the walls in m (default 0.023)")
     p.add_argument("--mode", type=int, default=1, help="number of half wavelengths in the tank (default 1)")
     add_common(p, t_end=3.0, dx=0.02, output_dt_help="default a fortieth of the period")
-    physics_args(p)
+    physics_args(p, defaults=WAVE_SCHEME)
     a = p.parse_args(argv)
     refuse_short_run(a.t_end, a.period, what="the fit of the decay and frequency (one whole wave period)")
     scene = standing_wave_tank(a.dx, period=a.period, depth=a.depth, amplitude=a.amplitude, mode=a.mode,
-                               **physics_kwargs(a))
+                               **physics_kwargs(a, defaults=WAVE_SCHEME))
     kw = run_kwargs(a)
     if kw.get("output_dt") is None:
         kw["output_dt"] = a.period / 40.0
@@ -136,3 +139,36 @@ def cmd_standing_wave(argv):
     summary(res, dict(tank=dict(length=prm.length, depth=prm.depth, amplitude=prm.amplitude, mode=prm.mode),
                       decay=fit, gamma_over_laminar=fit["gamma"] / prm.laminar_rate,
                       omega_error=fit["omega"] / prm.omega - 1.0, t_end=a.t_end))
+
+
+@command("waves-box", "floating box in waves (Ren 2015 piston, Hadzic 2005 flap): motions against the records")
+def cmd_waves_box(argv):
+    p = argparse.ArgumentParser(prog="warpsph waves-box", description=(
+        "A floating box in a 2D wave flume, after an experiment with measured motions: 'ren' (Ren et al. 2015: "
+        "piston, regular waves H = 0.10 m, T = 1.2 s, second order; surge with its drift, heave, roll) or "
+        "'hadzic' (Hadzic et al. 2005: the measured flap chirp; heave, sway, roll and the gauges N1, N2). Prints "
+        "per motion the rms and peak-to-peak ratios, the lag, the rms error and (ren) the first harmonic's "
+        "amplitude ratio and phase and the drift against the record (warpsph.cases.waves.boxes.compare states "
+        "the conventions). An end time before the record's window is refused."))
+    p.add_argument("--experiment", choices=["ren", "hadzic"], default="ren", help="which experiment (default ren)")
+    p.add_argument("--roll-sign", type=float, default=None,
+                   help="factor turning the record's roll counter-clockwise positive (default: boxes.ROLL_SIGN)")
+    p.add_argument("--time-shift", type=float, default=0.0, help="record time = run time + this, s (default 0)")
+    add_common(p, t_end=None, dx=None, dx_help="(default 0.02 ren, 0.01 hadzic)",
+               t_end_help="(default the record's end: 9.0 ren, 8.2 hadzic)",
+               output_dt_help="default 0.02 s ren, 0.01 s hadzic")
+    physics_args(p, defaults=WAVE_SCHEME)
+    a = p.parse_args(argv)
+    ren = a.experiment == "ren"
+    dx = a.dx if a.dx is not None else (0.02 if ren else 0.01)
+    t_end = a.t_end if a.t_end is not None else (9.0 if ren else 8.2)
+    refuse_short_run(t_end, (1.91 if ren else 6.3) + 0.5 - a.time_shift, what="half a second of the measured record")
+    make = ren2015_box_flume if ren else hadzic_box_flume
+    scene = make(dx, **physics_kwargs(a, defaults=WAVE_SCHEME))
+    kw = run_kwargs(a)
+    if kw.get("output_dt") is None:
+        kw["output_dt"] = 0.02 if ren else 0.01
+    res = run(scene, t_end=t_end, **kw)
+    rows = compare(res.times, res.series, scene.params, roll_sign=a.roll_sign, time_shift=a.time_shift)
+    box = {k: v for k, v in dataclasses.asdict(scene.params).items() if not isinstance(v, float) or math.isfinite(v)}
+    summary(res, dict(box=box, motions=rows, t_end=t_end))

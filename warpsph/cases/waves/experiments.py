@@ -26,6 +26,7 @@ from ...features.moving_walls.motion import read_record, record
 from ...features.moving_walls.paddle import WaveMaker
 from ...scene import Scene, SceneBuilder
 from ..params import CaseParams
+from .scheme import wave_physics
 
 DATA = os.path.join(os.path.dirname(__file__), "..", "..", "..", "..", "shared", "data")
 """The project's shared data folder (``../shared/data`` beside the repository)."""
@@ -58,9 +59,11 @@ def data_path(*parts) -> str:
 
 
 def _bed_flume(dx, maker: WaveMaker, *, depth: float, bed, wall_height: float, gauges: dict, name: str,
-               **physics) -> tuple[Scene, object]:
+               before_build=None, **physics) -> tuple[Scene, object]:
     """A flume of a piecewise-linear bed ``bed`` [(x, z), ...] from x = 0 to its far wall (the last
-    point's x, a vertical wall up to ``wall_height``), water ``depth`` deep above z = 0."""
+    point's x, a vertical wall up to ``wall_height``), water ``depth`` deep above z = 0.
+    ``before_build``: a function of the builder called before it builds (e.g. to add a floating body)."""
+    physics = wave_physics(physics)
     g = float(physics.get("gravity", 9.81))
     if physics.get("c0") is None and physics.get("v_max") is None:
         physics["v_max"] = math.sqrt(g * depth)
@@ -81,6 +84,8 @@ def _bed_flume(dx, maker: WaveMaker, *, depth: float, bed, wall_height: float, g
     for x in gauges.values():
         b.add_elevation_probe(f"eta_{x:g}", x)
     b.name = name
+    if before_build is not None:
+        before_build(b)
     return b.build(), motion
 
 

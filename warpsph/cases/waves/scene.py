@@ -18,6 +18,7 @@ from ...features.damping.spec import damping_zone
 from ...features.moving_walls.paddle import WaveMaker
 from ...scene import Scene, SceneBuilder
 from ..params import CaseParams
+from .scheme import wave_physics
 
 
 @dataclass(frozen=True)
@@ -66,7 +67,9 @@ def wave_flume(dx: float = 0.02, *, maker: WaveMaker, depth: float = 0.5, length
     ``dx`` (m); ``depth``, ``length`` (m); ``wall_height`` (m, default 2 ``depth``); ``damping_length``
     (m, default 1.5 wavelengths for regular waves, a third of ``length`` for a record; 0: no damping
     zone, a reflecting end wall), ``damping_rate`` (1/s) reached at the far wall; ``probes``: x of
-    the elevation probes (m from the paddle). ``physics`` goes to :class:`warpsph.SceneBuilder`;
+    the elevation probes (m from the paddle). ``physics`` goes to :class:`warpsph.SceneBuilder`
+    over the wave scenes' scheme (:data:`warpsph.cases.waves.scheme.WAVE_SCHEME`: Wendland C2,
+    h = 2 dx, no artificial viscosity);
     without ``c0`` or ``v_max`` the largest speed expected is the long-wave speed sqrt(g h), so c0 =
     10 sqrt(g h) (a density change g h / c0^2 = 1 % at the bed).
 
@@ -75,6 +78,7 @@ def wave_flume(dx: float = 0.02, *, maker: WaveMaker, depth: float = 0.5, length
     negative with the top into the water) and ``paddle.moment`` (flap). ``scene.params`` is a
     :class:`WaveFlumeParams`, with linear theory's wave (:meth:`WaveMaker.theory`).
     """
+    physics = wave_physics(physics)
     if not isinstance(maker, WaveMaker):
         raise ValueError(f"maker={maker!r} must be a WaveMaker: warpsph.features.moving_walls.paddle.flap(...) or "
                          "piston(...)")
@@ -120,3 +124,8 @@ def wave_flume(dx: float = 0.02, *, maker: WaveMaker, depth: float = 0.5, length
         wavelength=wave.wavelength if wave else nan, group_velocity=wave.group_velocity if wave else nan,
         second_order_amplitude=wave.second_order_amplitude if wave else 0.0, record_end=motion.end)
     return b.build().replace(params=params)
+
+
+# the floating boxes' flumes live in .boxes; named here so that warpsph.scenes finds every scene of
+# this case in its scene module
+from .boxes import box_in_still_water, hadzic_box_flume, ren2015_box_flume  # noqa: E402,F401

@@ -22,6 +22,7 @@ import numpy as np
 from ...analysis.waves import standing_wave_damping, wavenumber
 from ...scene import Scene, SceneBuilder
 from ..params import CaseParams
+from .scheme import wave_physics
 
 
 @dataclass(frozen=True)
@@ -50,9 +51,11 @@ def standing_wave_tank(dx: float = 0.02, *, period: float = 1.0, depth: float = 
     """The tank of the module docstring, ``mode`` half wavelengths of the wave of ``period`` (s) long.
 
     ``probes``: x (m) of the elevation probes (default L/8 and 7L/8, where cos(k x) = +-0.92 for
-    mode 1). ``physics`` goes to :class:`warpsph.SceneBuilder` (c0 defaults to 10 sqrt(g h) as in
+    mode 1). ``physics`` goes to :class:`warpsph.SceneBuilder` over the wave scenes' scheme
+    (:data:`warpsph.cases.waves.scheme.WAVE_SCHEME`; c0 defaults to 10 sqrt(g h) as in
     :func:`warpsph.cases.waves.scene.wave_flume`).
     """
+    physics = wave_physics(physics)
     g = float(physics.get("gravity", 9.81))
     k = wavenumber(2 * math.pi / period, depth, g)
     length = mode * math.pi / k

@@ -14,16 +14,35 @@ Integration follows the fluid's kick-drift-kick (see :mod:`warpsph.kernels.rigid
     after_forces   fluid load and new accelerations (locked degrees of freedom stay at zero)
     end_step       second half kick, capsize watch (|roll| > pi/2)
 
+A body with a pin (``add_rigid_body(..., pin=(x, y))``) has its frame's origin on the pin: its pose
+``body_q`` is (pin x, pin y, roll), its offsets are from the pin, its inertia is about the pin and
+the fluid's moment is taken about the pin; only roll is free. Bodies with a pin or external loads
+(:mod:`.loads`) use the acceleration kernel generated for their loads
+(:func:`.kernels.loaded_body_accelerations`), the others the plain one.
+
 Series per body NAME: ``NAME.x``, ``NAME.y`` (m, position of G), ``NAME.roll`` (rad, CCW positive,
 0 upright), ``NAME.omega`` (rad/s), ``NAME.fx``, ``NAME.fy`` (N per metre in 2D) and
-``NAME.moment`` (N m per metre, about G, CCW positive): the fluid's load at the last evaluation.
+``NAME.moment`` (N m per metre, about G, or about the pin of a pinned body, CCW positive): the
+fluid's load at the last evaluation. A body with a pin or loads adds ``NAME.external_moment``
+(N m per metre: the declared loads and, for a pinned body, its weight, about the same point) and
+``NAME.inertia`` (kg m^2 per metre, about the same point, a moving mass's included).
 The body marked ``primary`` also gives ``roll``, ``heave`` (y_G - y_G(0)) and ``sway``
 (x_G - x_G(0)), and sets ``Result.capsized_at``.
+
+In a batch (:func:`warpsph.scene.batch.combine`) the bodies of every member are moved by this one
+component; each body carries its member's prefix (``member``, "s<k>/") and shift (``frame_x``):
+the primary body of each member writes "s<k>/roll", "s<k>/heave", "s<k>/sway", its capsize time
+goes to ``result.stats["member_capsized_at"]`` (which :func:`warpsph.runtime.batch.split` turns
+into each member's ``capsized_at``), and the loads see the pose in the member's frame. A body's
+wall contact reaches one dx, far less than the gap between members, so it only ever meets its own
+member's walls and bodies.
 """
 
 from __future__ import annotations
 
+import importlib
 import math
+import warnings
 
 import numpy as np
 import warp as wp
@@ -33,6 +52,74 @@ from . import kernels as rigid_kernels
 
 LOAD_CHUNK = 64
 """Particles per partial sum of the body loads (fixed-order two-level reduction)."""
+
+
+def load_function(path: str):
+    """The ``@wp.func`` a load names as "package.module:name" (ValueError if there is none)."""
+    module, _, name = path.partition(":")
+    try:
+        fn = getattr(importlib.import_module(module), name)
+    except (ImportError, AttributeError) as err:
+        raise ValueError(f"load function {path!r} cannot be found ({err}): name a @wp.func as "
+                         "'package.module:name'") from None
+    if not isinstance(fn, wp.Function):
+        raise ValueError(f"load function {path!r} is not a @wp.func")
+    return fn
+
+
+class BodyLoads:
+    """The device side of the bodies' pins and external loads: the constants of
+    :func:`.kernels.loaded_body_accelerations` and the kernel itself (host data from the scene)."""
+
+    def __init__(self, bodies: list[dict], device):
+        entries = [(k, ld) for k, b in enumerate(bodies) for ld in b.get("loads", ())]
+        paths = sorted({ld.function for _, ld in entries})
+        # loads grouped by function: the kernel unrolls one loop per distinct function
+        entries.sort(key=lambda e: paths.index(e[1].function))
+        self.functions = tuple(load_function(p) for p in paths)
+        self.kernel = rigid_kernels.loaded_body_accelerations(self.functions)
+        n = max(len(entries), 1)
+        prm = np.zeros((n, 8))
+        body = np.full(n, -1, np.int32)
+        tables = [np.zeros((1, 6))]
+        first_row = 1
+        for l, (k, ld) in enumerate(entries):
+            body[l] = k
+            prm[l, :len(ld.params)] = ld.params
+            if ld.rows is not None:
+                rows = np.asarray(ld.rows, dtype=float)
+                prm[l, 4:8] = (first_row, len(rows), ld.t0, ld.dt)
+                tables.append(rows)
+                first_row += len(rows)
+        first = [next(l for l, e in enumerate(entries) if e[1].function == p) for p in paths]
+        count = [sum(1 for e in entries if e[1].function == p) for p in paths]
+        self.ends = {k: min((ld.end for ld in b.get("loads", ())), default=math.inf) for k, b in enumerate(bodies)}
+        self.load_body = wp.array(body, dtype=wp.int32, device=device)
+        """Body of each load, grouped by function, shape (loads,)."""
+        self.group_first = wp.array(np.array(first or [0], np.int32), dtype=wp.int32, device=device)
+        """First load of each distinct load function, shape (functions,)."""
+        self.group_count = wp.array(np.array(count or [0], np.int32), dtype=wp.int32, device=device)
+        """Loads of each distinct load function, shape (functions,)."""
+        self.params = wp.array(prm, dtype=wp.float64, device=device)
+        """Each load's parameters (columns 0-3, SI) and table (first row, rows, t0 in s, dt in s), shape (loads, 8)."""
+        self.rows = wp.array(np.concatenate(tables), dtype=wp.float64, device=device)
+        """The loads' time tables, quintic rows (:mod:`warpsph.sim.kernels.tables`), shape (rows, 6)."""
+        self.cog_offset = wp.array(np.array([b.get("cog_offset", (0.0, 0.0)) for b in bodies], np.float64),
+                                   dtype=wp.vec2d, device=device)
+        """G from the frame's origin in the body frame (m): zero for a free body, G - pin for a pinned one,
+        shape (bodies,)."""
+        self.frame_x = wp.array(np.array([b.get("frame_x", 0.0) for b in bodies], np.float64), dtype=wp.float64,
+                                device=device)
+        """Shift along x (m) of each body's batch member (0 outside a batch): the loads see the pose
+        less this, in the member's own frame, shape (bodies,)."""
+        self.external = wp.zeros(len(bodies), dtype=wp.vec4d, device=device)
+        """Declared loads and a pinned body's weight (F_x, F_y in N/m, moment in N m/m, added inertia in
+        kg m^2/m) at the last evaluation, shape (bodies,)."""
+
+    def inputs(self, partial, max_chunks, mass, inertia, free, gravity_y, clock, q, qd, fluid_loads, qdd):
+        return [partial, max_chunks, mass, inertia, free, self.cog_offset, self.frame_x, wp.float64(gravity_y), clock,
+                q, qd, self.load_body, self.group_first, self.group_count, self.params, self.rows, fluid_loads,
+                self.external, qdd]
 
 
 class RigidBodies(Component):
@@ -56,7 +143,7 @@ class RigidBodies(Component):
             r = np.asarray(b["offsets"], dtype=float)
             if len(r) != g.count:
                 raise ValueError(f"rigid body {b['name']!r}: {len(r)} body offsets for {g.count} wall particles")
-            start.append(len(wall_index))
+            start.append(int(sum(count)))  # first body particle of this body (earlier bodies' particles before it)
             count.append(g.count)
             r_all.append(np.pad(r, ((0, 0), (0, 1))))
             body_of.append(np.full(g.count, k))
@@ -106,8 +193,21 @@ class RigidBodies(Component):
         self.contact_stiffness = float(sc.rho0 * sc.c0 ** 2 * face / sc.dx)
         self.contact_damping = float(sc.rho0 * sc.c0 * face)
         self.gravity_y = float(sc.gravity[1])
-        self.primary = next((k for k, b in enumerate(bodies) if b.get("primary")), None)
+        self.members = [b.get("member", "") for b in bodies]
+        """Batch member prefix of each body ("" outside a batch)."""
+        self.primaries: dict[str, int] = {}
+        """The primary body of each member, by member prefix ("" outside a batch)."""
+        for k, b in enumerate(bodies):
+            if b.get("primary"):
+                self.primaries.setdefault(self.members[k], k)
+        self.primary = next(iter(self.primaries.values()), None)
         self.passes = ["rigid_bodies(" + ", ".join(self.names) + ")", "wall_contact"]
+        self.extra = None
+        """The pins' and external loads' device side (:class:`BodyLoads`), None when no body has any."""
+        if any(b.get("pin") is not None or b.get("loads") for b in bodies):
+            self.extra = BodyLoads(bodies, d)
+            self.passes.append("body_loads")
+        self._warned_end = False
 
     @property
     def moved_groups(self) -> list[str]:
@@ -148,9 +248,14 @@ class RigidBodies(Component):
         self._launch(rigid_kernels.sum_body_loads, self.n_bodies * self.max_chunks,
                      [s.wall_force, state.x, s.model.n_fluid, self.wall_index, self.body_start, self.body_count,
                       state.body_q, LOAD_CHUNK, self.max_chunks, self.partial])
-        self._launch(rigid_kernels.body_accelerations, self.n_bodies,
-                     [self.partial, self.max_chunks, self.mass, self.inertia, self.free,
-                      wp.float64(self.gravity_y), self.loads, self.qdd])
+        if self.extra is None:
+            self._launch(rigid_kernels.body_accelerations, self.n_bodies,
+                         [self.partial, self.max_chunks, self.mass, self.inertia, self.free,
+                          wp.float64(self.gravity_y), self.loads, self.qdd])
+        else:
+            self._launch(self.extra.kernel, self.n_bodies,
+                         self.extra.inputs(self.partial, self.max_chunks, self.mass, self.inertia, self.free,
+                                           self.gravity_y, s.clock, state.body_q, self.qd_pred, self.loads, self.qdd))
 
     def end_step(self, state):
         self._launch(rigid_kernels.kick_bodies, self.n_bodies,
@@ -160,25 +265,50 @@ class RigidBodies(Component):
         q = state.body_q.numpy()
         qd = state.body_qd.numpy()
         f = self.loads.numpy()
+        g = self.centres(q)
+        g0 = self.centres(self.q0)
         out = {}
         for k, name in enumerate(self.names):
-            out[f"{name}.x"] = float(q[k, 0])
-            out[f"{name}.y"] = float(q[k, 1])
+            out[f"{name}.x"] = float(g[k, 0])
+            out[f"{name}.y"] = float(g[k, 1])
             out[f"{name}.roll"] = float(q[k, 2])
             out[f"{name}.omega"] = float(qd[k, 2])
             out[f"{name}.fx"] = float(f[k, 0])
             out[f"{name}.fy"] = float(f[k, 1])
             out[f"{name}.moment"] = float(f[k, 2])
-        if self.primary is not None:
-            k = self.primary
-            out["roll"] = float(q[k, 2])
-            out["heave"] = float(q[k, 1] - self.q0[k, 1])
-            out["sway"] = float(q[k, 0] - self.q0[k, 0])
+        if self.extra is not None:
+            e = self.extra.external.numpy()
+            for k, name in enumerate(self.names):
+                out[f"{name}.external_moment"] = float(e[k, 2])
+                out[f"{name}.inertia"] = float(self.bodies[k]["inertia"] + e[k, 3])
+            t = float(self.solver.clock.numpy()[0])
+            late = [n for k, n in enumerate(self.names) if t > self.extra.ends[k] + 1e-9]
+            if late and not self._warned_end:
+                self._warned_end = True
+                warnings.warn(f"rigid bodies {late}: t = {t:g} s is past the end of a load's record; it holds its "
+                              "last value", RuntimeWarning, stacklevel=2)
+        for pre, k in self.primaries.items():
+            out[pre + "roll"] = float(q[k, 2])
+            out[pre + "heave"] = float(g[k, 1] - g0[k, 1])
+            out[pre + "sway"] = float(g[k, 0] - g0[k, 0])
+        return out
+
+    def centres(self, q: np.ndarray) -> np.ndarray:
+        """Positions of G (bodies, 2) (m) from the poses ``q`` (bodies, 3): the frame's origin, plus the
+        turned offset of G for a pinned body."""
+        out = np.array(q[:, :2], dtype=float)
+        for k, b in enumerate(self.bodies):
+            rx, ry = b.get("cog_offset", (0.0, 0.0))
+            c, s_ = math.cos(q[k, 2]), math.sin(q[k, 2])
+            out[k] += (c * rx - s_ * ry, s_ * rx + c * ry)
         return out
 
     def checkpoint_arrays(self) -> dict:
         # the pose and velocity are in the State; these are the rest a restart needs to continue exactly
-        return {"qdd": self.qdd, "qd_pred": self.qd_pred, "loads": self.loads, "capsize_time": self.capsize_time}
+        arrays = {"qdd": self.qdd, "qd_pred": self.qd_pred, "loads": self.loads, "capsize_time": self.capsize_time}
+        if self.extra is not None:
+            arrays["external"] = self.extra.external
+        return arrays
 
     def capsize_times(self) -> dict[str, float | None]:
         """First time each body's |roll| passed 90 degrees (s), or None (reads the device)."""
@@ -188,5 +318,8 @@ class RigidBodies(Component):
     def finish_result(self, result):
         times = self.capsize_times()
         result.stats["body_capsized_at"] = times
-        if self.primary is not None:
-            result.capsized_at = times[self.names[self.primary]]
+        if "" in self.primaries:
+            result.capsized_at = times[self.names[self.primaries[""]]]
+        members = {pre: times[self.names[k]] for pre, k in self.primaries.items() if pre}
+        if members:
+            result.stats["member_capsized_at"] = members

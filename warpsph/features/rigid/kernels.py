@@ -10,6 +10,21 @@ integrated with the same kick-drift-kick as the fluid, one force evaluation per 
     body_accelerations  qdd = (F/M + g, J/I), zero on locked degrees of freedom
     kick_bodies         qd = qd_half + dt/2 qdd; first time of |roll| > pi/2
 
+Bodies with a pin or external loads take the kernel :func:`loaded_body_accelerations` makes
+instead of ``body_accelerations``: the same sums, plus the weight's moment about the pin and each
+declared load, whose ``@wp.func`` is chosen when the kernel is generated (``wp.static``), so the
+loads run inside the step (and its CUDA graph) and scenes without them run the plain kernel. A
+load function has the signature
+
+    load(l: int, t: float64, q: vec3d, qd: vec3d, gravity_y: float64,
+         prm: array2d(float64), rows: array2d(float64)) -> vec4d
+
+with ``l`` the load's row of ``prm`` (its parameters, then its table's first row, row count, t0
+and dt in columns 4 to 7; the tables' rows in ``rows``), q and qd the body's pose and predicted
+velocity at time t (the origin of its frame: G, or the pin; x in the body's own scene's frame,
+also when the scene is a member of a batch), and it returns (F_x, F_y, moment
+about the origin, added moment of inertia about the origin): N, N, N m, kg m^2, per metre in 2D.
+
 The load sums run in a fixed order (each chunk in particle order, then the chunks in order), so a
 run gives the same body motion bit for bit every time, on any device.
 """
@@ -17,6 +32,7 @@ run gives the same body motion bit for bit every time, on any device.
 import warp as wp
 
 from ...sim.kernels.params import DT, FLUID, T
+from ...sim.kernels.tables import evaluate_table
 
 
 @wp.kernel
@@ -191,3 +207,130 @@ def add_wall_contact(
         if push > 0.0:
             f += push * n
     force[w] = force[w] + f
+
+
+@wp.func
+def on_dof(dof: wp.float64, value: wp.float64):
+    """(F_x, F_y, moment, 0) with ``value`` on degree of freedom ``dof`` (0 x, 1 y, 2 roll)."""
+    d = int(dof)
+    one = wp.float64(1.0)
+    zero = wp.float64(0.0)
+    return wp.vec4d(wp.where(d == 0, one, zero) * value, wp.where(d == 1, one, zero) * value,
+                    wp.where(d == 2, one, zero) * value, zero)
+
+
+@wp.func
+def restoring_moment_load(l: int, t: wp.float64, q: wp.vec3d, qd: wp.vec3d, gravity_y: wp.float64,
+                          prm: wp.array2d(dtype=wp.float64), rows: wp.array2d(dtype=wp.float64)):
+    """M = -k sin(roll): a weight below the axis (k = g |S_G|, N m/rad)."""
+    zero = wp.float64(0.0)
+    return wp.vec4d(zero, zero, -prm[l, 0] * wp.sin(q[2]), zero)
+
+
+@wp.func
+def spring_load(l: int, t: wp.float64, q: wp.vec3d, qd: wp.vec3d, gravity_y: wp.float64,
+                prm: wp.array2d(dtype=wp.float64), rows: wp.array2d(dtype=wp.float64)):
+    """F = -k (q_d - rest) on degree of freedom d (params k, rest, d)."""
+    d = int(prm[l, 2])
+    return on_dof(prm[l, 2], -prm[l, 0] * (q[d] - prm[l, 1]))
+
+
+@wp.func
+def linear_damping_load(l: int, t: wp.float64, q: wp.vec3d, qd: wp.vec3d, gravity_y: wp.float64,
+                        prm: wp.array2d(dtype=wp.float64), rows: wp.array2d(dtype=wp.float64)):
+    """F = -c qd_d on degree of freedom d (params c, d)."""
+    d = int(prm[l, 1])
+    return on_dof(prm[l, 1], -prm[l, 0] * qd[d])
+
+
+@wp.func
+def dry_friction_load(l: int, t: wp.float64, q: wp.vec3d, qd: wp.vec3d, gravity_y: wp.float64,
+                      prm: wp.array2d(dtype=wp.float64), rows: wp.array2d(dtype=wp.float64)):
+    """F = -K tanh(qd_d / s): Coulomb friction K with its sign smoothed over rates below s (params K, s, d)."""
+    d = int(prm[l, 2])
+    return on_dof(prm[l, 2], -prm[l, 0] * wp.tanh(qd[d] / prm[l, 1]))
+
+
+@wp.func
+def moving_mass_load(l: int, t: wp.float64, q: wp.vec3d, qd: wp.vec3d, gravity_y: wp.float64,
+                     prm: wp.array2d(dtype=wp.float64), rows: wp.array2d(dtype=wp.float64)):
+    """A point mass m at xi(t) on a rail through the pin along the body's x axis.
+
+    Its inertia m xi^2 joins the body's; the rate of that inertia gives -2 m xi xi' roll', and its
+    weight the moment m g_y xi cos(roll). Its push along the rail passes through the pin: no moment.
+    """
+    m = prm[l, 0]
+    s = evaluate_table(rows, int(prm[l, 4]), int(prm[l, 5]), prm[l, 6], prm[l, 7], t)
+    xi = s[0]
+    moment = -wp.float64(2.0) * m * xi * s[1] * qd[2] + m * gravity_y * xi * wp.cos(q[2])
+    zero = wp.float64(0.0)
+    return wp.vec4d(zero, zero, moment, m * xi * xi)
+
+
+_LOADED = {}
+
+
+def loaded_body_accelerations(functions: tuple) -> wp.Kernel:
+    """The acceleration kernel of bodies with pins or loads; ``functions`` the distinct load
+    functions, in the order of the load table's groups (one kernel per tuple, cached)."""
+    key = tuple(f.key if hasattr(f, "key") else str(f) for f in functions)
+    if key in _LOADED:
+        return _LOADED[key]
+    n_functions = len(functions)
+
+    @wp.kernel(module="unique")
+    def loaded_accelerations(
+        partial: wp.array(dtype=wp.vec3d),
+        max_chunks: int,
+        mass: wp.array(dtype=wp.float64),
+        inertia: wp.array(dtype=wp.float64),
+        free: wp.array(dtype=wp.vec3d),
+        cog_offset: wp.array(dtype=wp.vec2d),
+        frame_x: wp.array(dtype=wp.float64),
+        gravity_y: wp.float64,
+        clock: wp.array(dtype=wp.float64),
+        q: wp.array(dtype=wp.vec3d),
+        qd: wp.array(dtype=wp.vec3d),
+        load_body: wp.array(dtype=wp.int32),
+        group_first: wp.array(dtype=wp.int32),
+        group_count: wp.array(dtype=wp.int32),
+        prm: wp.array2d(dtype=wp.float64),
+        rows: wp.array2d(dtype=wp.float64),
+        loads: wp.array(dtype=wp.vec3d),
+        external: wp.array(dtype=wp.vec4d),
+        qdd: wp.array(dtype=wp.vec3d),
+    ):
+        b = wp.tid()
+        f = wp.vec3d(wp.float64(0.0), wp.float64(0.0), wp.float64(0.0))
+        for c in range(max_chunks):
+            f = f + partial[b * max_chunks + c]
+        loads[b] = f
+        m = mass[b]
+        qb = q[b]
+        vb = qd[b]
+        r = cog_offset[b]
+        # the weight at G about the frame's origin (zero for a free body, whose origin is G)
+        arm_x = wp.cos(qb[2]) * r[0] - wp.sin(qb[2]) * r[1]
+        zero = wp.float64(0.0)
+        ext = wp.vec4d(zero, zero, m * gravity_y * arm_x, zero)
+        t = clock[T]
+        # the loads see the pose in the body's own scene's frame (a batch member sits frame_x along x)
+        q_own = wp.vec3d(qb[0] - frame_x[b], qb[1], qb[2])
+        for k in range(wp.static(n_functions)):
+            first = group_first[k]
+            for l in range(first, first + group_count[k]):
+                if load_body[l] == b:
+                    ext = ext + wp.static(functions[k])(l, t, q_own, vb, gravity_y, prm, rows)
+        external[b] = ext
+        fr = free[b]
+        qdd[b] = wp.vec3d(fr[0] * (f[0] + ext[0]) / m, fr[1] * ((f[1] + ext[1]) / m + gravity_y),
+                          fr[2] * (f[2] + ext[2]) / (inertia[b] + ext[3]))
+
+    _LOADED[key] = loaded_accelerations
+    return loaded_accelerations
+
+
+@wp.kernel
+def advance_clock(clock: wp.array(dtype=wp.float64)):
+    """t += dt (the bodies integrated alone, without a fluid: :func:`warpsph.features.rigid.alone.integrate`)."""
+    clock[T] = clock[T] + clock[DT]

@@ -47,6 +47,22 @@ def pair_acceleration(
     return acc
 
 
+@wp.func
+def pressure_at_wall(p: float, prm: FluidParams):
+    """The pressure (Pa) of a fluid particle where it meets a wall: in a fluid-wall pair term and in
+    the walls' extrapolation.
+
+    With ``floor_fluid_at_walls`` it is floored at ``wall_pressure_floor``, as the walls' own
+    pressure is: a particle left alone on a wall that runs dry keeps the low density of its lost
+    neighbours (tens of % below rho0), and its tension would pull it into the wall, one layer down
+    (docs/stability.md, "Lone particles on a drying wall"). Floored, walls and fluid only push
+    each other across a wall. The pressure floor is -3e38 when a scene sets none: no change.
+    """
+    if prm.floor_fluid_at_walls:
+        return wp.max(p, prm.wall_pressure_floor)
+    return p
+
+
 @wp.struct
 class Pair:
     """Where particle b sits from particle a."""
@@ -122,7 +138,10 @@ def add_neighbour(me: Centre, j: int, particles: Particles, rates: FluidRates, p
         vj_viscous = particles.wall_viscous_v[j - particles.n_fluid]
     out = FluidSums()
     out.d = s.d + mj * wp.dot(me.v - vj, g.grad_w)
-    out.a = s.a + mj * pair_acceleration(g.r, g.dist, g.grad_w, me.v, vj, vj_viscous, me.rho, rho_j, me.p,
+    p_me = me.p
+    if particles.kind[j] != FLUID:
+        p_me = pressure_at_wall(me.p, prm)
+    out.a = s.a + mj * pair_acceleration(g.r, g.dist, g.grad_w, me.v, vj, vj_viscous, me.rho, rho_j, p_me,
                                          particles.p[j], prm)
     out.diffusion = s.diffusion
     if prm.delta > 0.0 and particles.kind[j] == FLUID:

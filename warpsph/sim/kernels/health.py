@@ -6,12 +6,14 @@ the counts and first offenders of every failure a run can stop on.
 ``first`` (int32, atomic minima of particle indices): [0] first non-finite, [1] first outside,
 [2] first in a wall, [3] the most compressed particle.
 ``max_dev`` (float): [0] largest |rho / rho0 - 1| and [1] largest compression rho / rho0 - 1 over
-the finite, active fluid particles.
+the finite, active fluid particles, [2] their largest speed |v| (m/s), [3] the largest expansion
+1 - rho / rho0 of those with a full neighbourhood (:func:`measure_expansion`).
+``first`` also holds [4] the fastest and [5] the most expanded particle.
 
 ``member`` (int32, by scene index) names the member of a batch (:mod:`warpsph.batch`) each fluid
 particle belongs to (all 0 outside a batch); ``member_counts`` (members x 3: non-finite, outside,
-in a wall) and ``member_dev`` (largest compression per member) split the same checks by member, so
-that a batched sweep reports each scene's own health.
+in a wall) and ``member_dev`` (members x 3: largest compression, speed, expansion per member) split
+the same checks by member, so that a batched sweep reports each scene's own health.
 
 ``parked`` is indexed by the scene index ``ids[i]`` of fluid particle i, which the solver's
 reordering by grid cell does not change.
@@ -24,12 +26,15 @@ with its group, whose rigid pose is read from two reference particles of the gro
 import warp as wp
 
 from .params import FluidParams
+from .smoothing import kernel_value
 
 NONFINITE = wp.constant(0)
 OUTSIDE = wp.constant(1)
 IN_WALL = wp.constant(2)
 PARKED = wp.constant(3)
 DENSITY = wp.constant(3)
+FASTEST = wp.constant(4)
+EXPANDED = wp.constant(5)
 
 
 @wp.kernel
@@ -126,9 +131,10 @@ def check_fluid(
     max_dev: wp.array(dtype=float),
     member: wp.array(dtype=wp.int32),
     member_counts: wp.array2d(dtype=wp.int32),
-    member_dev: wp.array(dtype=float),
+    member_dev: wp.array2d(dtype=float),
 ):
-    """Health of fluid particle i: finite, inside the domain box, out of every wall solid."""
+    """Health of fluid particle i: finite, inside the domain box, out of every wall solid; its
+    compression and speed go into the maxima."""
     i = wp.tid()
     if parked[ids[i]] != 0:
         return
@@ -142,7 +148,10 @@ def check_fluid(
     dev = rho[i] / prm.rho0 - 1.0
     wp.atomic_max(max_dev, 0, wp.abs(dev))
     wp.atomic_max(max_dev, 1, dev)
-    wp.atomic_max(member_dev, mb, dev)
+    speed = wp.length(v[i])
+    wp.atomic_max(max_dev, 2, speed)
+    wp.atomic_max(member_dev, mb, 0, dev)
+    wp.atomic_max(member_dev, mb, 1, speed)
     out = int(0)
     for ax in range(dim):
         if xi[ax] < lo[ax] or xi[ax] > hi[ax]:
@@ -165,22 +174,74 @@ def check_fluid(
 
 
 @wp.kernel
-def locate_density_extreme(
+def measure_expansion(
+    grid: wp.uint64,
     x: wp.array(dtype=wp.vec3),
+    v: wp.array(dtype=wp.vec3),
     rho: wp.array(dtype=float),
     ids: wp.array(dtype=wp.int32),
     parked: wp.array(dtype=wp.int32),
     prm: FluidParams,
+    volume: float,
+    full_sum: float,
+    member: wp.array(dtype=wp.int32),
+    full: wp.array(dtype=wp.int32),
+    max_dev: wp.array(dtype=float),
+    member_dev: wp.array2d(dtype=float),
+):
+    """Expansion 1 - rho / rho0 of fluid particle i when its neighbourhood is full.
+
+    Full: the Shepard sum sum_j V W_ij over every particle within 2h, fluid and walls, with the
+    lattice volume V = dx^dim, reaches ``full_sum``. The density is integrated by the continuity
+    equation, so a particle at the free surface or in a splash keeps its density whatever its
+    neighbourhood; a thinning splash or jet legitimately loses density, which the check must not
+    count, while an expanded bulk (tension, a cavity opening in the water) is a failure.
+    ``full[i]`` keeps the verdict for :func:`locate_extremes`.
+    """
+    i = wp.tid()
+    full[i] = 0
+    if parked[ids[i]] != 0:
+        return
+    xi = x[i]
+    if not (wp.isfinite(xi) and wp.isfinite(v[i]) and wp.isfinite(rho[i])):
+        return
+    s = float(0.0)
+    for j in wp.hash_grid_query(grid, xi, prm.support):
+        r = wp.length(xi - x[j])
+        if r < prm.support:  # false for a non-finite neighbour
+            s += volume * kernel_value(r, prm.h, prm.kernel, prm.norm)
+    if s < full_sum:
+        return
+    full[i] = 1
+    expansion = 1.0 - rho[i] / prm.rho0
+    wp.atomic_max(max_dev, 3, expansion)
+    wp.atomic_max(member_dev, member[ids[i]], 2, expansion)
+
+
+@wp.kernel
+def locate_extremes(
+    x: wp.array(dtype=wp.vec3),
+    v: wp.array(dtype=wp.vec3),
+    rho: wp.array(dtype=float),
+    ids: wp.array(dtype=wp.int32),
+    parked: wp.array(dtype=wp.int32),
+    full: wp.array(dtype=wp.int32),
+    prm: FluidParams,
     max_dev: wp.array(dtype=float),
     first: wp.array(dtype=wp.int32),
 ):
-    """Index of the (first) fluid particle whose compression rho / rho0 - 1 equals the maximum."""
+    """Index of the (first) fluid particle at each maximum: the compression rho / rho0 - 1, the
+    speed |v| and the expansion 1 - rho / rho0 (of the full neighbourhoods)."""
     i = wp.tid()
     if parked[ids[i]] != 0:
         return
-    if wp.isfinite(x[i]) and wp.isfinite(rho[i]):
+    if wp.isfinite(x[i]) and wp.isfinite(v[i]) and wp.isfinite(rho[i]):
         if rho[i] / prm.rho0 - 1.0 == max_dev[1]:
             wp.atomic_min(first, DENSITY, i)
+        if wp.length(v[i]) == max_dev[2]:
+            wp.atomic_min(first, FASTEST, i)
+        if full[i] != 0 and 1.0 - rho[i] / prm.rho0 == max_dev[3]:
+            wp.atomic_min(first, EXPANDED, i)
 
 
 @wp.kernel

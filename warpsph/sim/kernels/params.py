@@ -46,6 +46,9 @@ class FluidParams:
     """Gravitational acceleration (m/s^2)."""
     wall_pressure_floor: float
     """Smallest pressure a wall particle takes from the Adami extrapolation (Pa); -3e38: none."""
+    floor_fluid_at_walls: wp.bool
+    """Whether the fluid's own pressure is floored at ``wall_pressure_floor`` where it meets a wall (the
+    fluid-wall pair terms and the walls' extrapolation), so that no tension acts across a wall."""
 
 
 @wp.func

@@ -12,7 +12,7 @@ away through the equation of state.
 
 import warp as wp
 
-from .fluid import pair_acceleration, pair_geometry
+from .fluid import pair_acceleration, pair_geometry, pressure_at_wall
 from .neighbours import Centre, Particles, lane_sum, neighbour_pass
 from .params import DT, FLUID, FluidParams, density_from_pressure, pressure_from_density
 from .smoothing import kernel_value
@@ -45,7 +45,7 @@ def add_fluid(me: Centre, j: int, particles: Particles, wall_accel: wp.array(dty
     wgt = kernel_value(wp.sqrt(r2), prm.h, prm.kernel, prm.norm)
     out = WallSums()
     out.w = s.w + wgt
-    out.p = s.p + particles.p[j] * wgt
+    out.p = s.p + pressure_at_wall(particles.p[j], prm) * wgt
     out.rho_r = s.rho_r + (particles.rho[j] * wgt) * r
     out.v = s.v + wgt * particles.v[j]
     return out
@@ -150,7 +150,7 @@ def add_load(me: Centre, j: int, particles: Particles, force: wp.array(dtype=wp.
     if not g.inside:
         return f
     acc = pair_acceleration(g.r, g.dist, g.grad_w, particles.v[j], me.v, particles.wall_viscous_v[me.item],
-                            particles.rho[j], me.rho, particles.p[j], me.p, prm)
+                            particles.rho[j], me.rho, pressure_at_wall(particles.p[j], prm), me.p, prm)
     return f - (particles.mass[j] * me.mass) * acc
 
 

@@ -1,0 +1,92 @@
+"""SPHERIC 9 (tuned liquid damper): the mechanics alone against the empty-tank record, then the
+liquid at each resolution: roll amplitude against the measured one, its reduction against the
+empty tank (simulated and measured over the same time), the rms error of the roll, the run time.
+
+    python benchmarks/spheric9.py --device cpu --dx 0.02,0.01 --liquid water --t-end 10 \
+        --out docs/results/spheric9_cpu_2026-12-16
+
+Prints a table on stderr and writes OUT/spheric9.json (and OUT/roll_<liquid>_dx<dx>.csv, the roll
+every 0.02 s) with the command, the device and the date.
+"""
+
+from __future__ import annotations
+
+import argparse
+import datetime
+import json
+import math
+import os
+import platform
+import sys
+import time
+
+import numpy as np
+
+import warpsph as ws
+from warpsph.cases.tuned_tank import analysis
+from warpsph.cases.tuned_tank.scene import empty_tank_roll, tuned_tank_spheric_tc9
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--device", default="cpu")
+    p.add_argument("--dx", default="0.02,0.01", help="comma list of particle spacings (m)")
+    p.add_argument("--liquid", default="water", help="comma list of water, oil, glycerin")
+    p.add_argument("--t-end", type=float, default=31.5, help="end time (s, at most 31.5: the record)")
+    p.add_argument("--output-dt", type=float, default=0.02)
+    p.add_argument("--out", default=None, help="folder for spheric9.json and the roll records")
+    a = p.parse_args(argv)
+    dxs = [float(v) for v in a.dx.split(",") if v.strip()]
+    liquids = [v.strip() for v in a.liquid.split(",") if v.strip()]
+    # every scene is built (and so checked: record length, viscous step) before the first run
+    scenes = {(liq, dx): tuned_tank_spheric_tc9(liq, dx, t_end=a.t_end) for liq in liquids for dx in dxs}
+    if a.out:
+        os.makedirs(a.out, exist_ok=True)
+    t0 = time.perf_counter()
+    te, re = empty_tank_roll(a.t_end, output_dt=0.01, device=a.device)
+    mech = analysis.compare_roll(te, re, None)
+    rows = []
+    sys.stderr.write(f"mechanics alone (empty tank) to {a.t_end:g} s: amplitude {math.degrees(mech.amplitude):.2f} deg "
+                     f"(measured {math.degrees(mech.amplitude_measured):.2f}), rms error "
+                     f"{math.degrees(mech.rms_error):.3f} deg, {time.perf_counter() - t0:.1f} s\n")
+    sys.stderr.write(f"{'liquid':9s} {'dx m':>7s} {'fluid':>6s} {'steps':>8s} {'amp deg':>8s} {'meas deg':>8s} "
+                     f"{'red':>6s} {'red meas':>8s} {'rms deg':>8s} {'wall s':>8s}\n")
+    for (liq, dx), scene in scenes.items():
+        start = time.perf_counter()
+        res = ws.run(scene, t_end=a.t_end, output_dt=a.output_dt, device=a.device, progress=False)
+        wall = time.perf_counter() - start
+        cmp = analysis.compare_roll(res.times, res.series["roll"], liq)
+        empty = analysis.roll_amplitude(te, re, t_to=cmp.t_end)
+        row = dict(liquid=liq, dx=dx, fluid_particles=int(len(scene.fluid_x)), wall_particles=int(len(scene.wall_x)),
+                   steps=int(res.stats.get("steps", 0)), wall_seconds=wall, t_end=cmp.t_end,
+                   amplitude_deg=math.degrees(cmp.amplitude), amplitude_measured_deg=math.degrees(cmp.amplitude_measured),
+                   amplitude_error=cmp.amplitude_error, rms_error_deg=math.degrees(cmp.rms_error),
+                   rms_relative=cmp.rms_relative, empty_amplitude_deg=math.degrees(empty),
+                   reduction=analysis.reduction(cmp.amplitude, empty),
+                   reduction_measured=analysis.measured_reduction(liq, t_to=cmp.t_end),
+                   viscous_dt=scene.params.viscous_dt, acoustic_dt=scene.params.acoustic_dt,
+                   health_failures=res.stats.get("health_failures"))
+        rows.append(row)
+        sys.stderr.write(f"{liq:9s} {dx:7.4f} {row['fluid_particles']:6d} {row['steps']:8d} {row['amplitude_deg']:8.2f} "
+                         f"{row['amplitude_measured_deg']:8.2f} {row['reduction']:6.3f} {row['reduction_measured']:8.3f} "
+                         f"{row['rms_error_deg']:8.3f} {wall:8.1f}\n")
+        if a.out:
+            path = os.path.join(a.out, f"roll_{liq}_dx{dx:g}.csv")
+            np.savetxt(path, np.c_[res.times, res.series["roll"], res.series["tank.moment"]], delimiter=",",
+                       header="time_s,roll_rad,fluid_moment_Nm_per_m", comments="", fmt="%.6g")
+    doc = {"command": "python benchmarks/spheric9.py " + " ".join(argv if argv is not None else sys.argv[1:]),
+           "device": a.device, "host": platform.processor() or platform.machine(),
+           "date": datetime.date.today().isoformat(), "warpsph": ws.__version__,
+           "mechanics": {"t_end": a.t_end, "dt": 1.0e-3, "amplitude_deg": math.degrees(mech.amplitude),
+                         "amplitude_measured_deg": math.degrees(mech.amplitude_measured),
+                         "amplitude_error": mech.amplitude_error, "rms_error_deg": math.degrees(mech.rms_error),
+                         "rms_relative": mech.rms_relative},
+           "runs": rows}
+    if a.out:
+        with open(os.path.join(a.out, "spheric9.json"), "w") as fh:
+            json.dump(doc, fh, indent=2)
+    print(json.dumps(doc, indent=2))
+
+
+if __name__ == "__main__":
+    main()

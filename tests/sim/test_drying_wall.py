@@ -1,0 +1,63 @@
+"""A lone particle on a wall that ran dry stays on the wall instead of sinking into it.
+
+With continuity density, rho_i - sum_j m_j W_ij is constant between neighbours that come and go:
+a particle on the floor whose fluid neighbours all leave (the dry high end of a rolling tank's
+bottom) loses their kernel sum, about half of rho0 at h = 1.3 dx, and keeps that low density and
+its tension. With the wall's pressure floored at 0, its own negative pressure in the fluid-wall
+pair term pulled it into the wall's first layers; ``floor_fluid_at_walls`` floors it at the wall's
+floor too (docs/stability.md, "Lone particles on a drying wall").
+"""
+
+import numpy as np
+import pytest
+
+import warpsph as ws
+
+DX = 0.004
+
+
+class Height:
+    """Frame writer: the height (m) of the lone particle above the floor's wet face (y = 0)."""
+
+    dt = 0.01
+
+    def open(self, scene, solver):
+        self.y = []
+
+    def write(self, frame):
+        self.y.append(float(frame.x[0, 1]))
+
+    def close(self):
+        pass
+
+
+def lone_particle(floor_fluid_at_walls: bool, density: float):
+    """One fluid particle at rest, dx/2 above the floor of a closed 10 x 5 cm box, at ``density``."""
+    b = ws.SceneBuilder(dim=2, dx=DX, c0=12.0, wall_pressure_floor=0.0, floor_fluid_at_walls=floor_fluid_at_walls)
+    b.add_fluid_box((0.05, 0.0), (0.05 + DX, DX))
+    b.add_walls(box=((0.0, 0.0), (0.1, 0.05)), name="tank")
+    scene = b.build()
+    assert scene.n_fluid == 1
+    return scene.replace(fluid_rho=np.full(1, density))
+
+
+@pytest.mark.parametrize("floor_fluid_at_walls", [True, False])
+def test_lone_particle_at_full_density_rests_where_it_starts(floor_fluid_at_walls):
+    # no tension: the option changes nothing, the particle rests dx/2 above the face
+    track = Height()
+    ws.run(lone_particle(floor_fluid_at_walls, 1000.0), 0.3, output_dt=0.1, health="off", writers=[track])
+    assert abs(min(track.y) - 0.5 * DX) < 0.01 * DX, np.array(track.y) / DX
+
+
+def test_lone_particle_with_the_density_of_a_drained_film_stays_out_of_the_wall():
+    # rho0 minus the kernel sum of the neighbours it lost (500 kg/m^3 at h = 1.3 dx): as a particle
+    # left alone on the dry end of a sloshing tank's bottom (docs/stability.md)
+    depth = {}
+    for floored in (False, True):
+        track = Height()
+        ws.run(lone_particle(floored, 600.0), 0.5, output_dt=0.1, health="off", writers=[track])
+        depth[floored] = -min(track.y) / DX
+    # with its tension the particle is drawn more than a layer into the wall's solid (the health
+    # check 'crossed_wall' fails beyond dx/2); floored, it settles within dx/2 of the wet face
+    assert depth[False] > 1.0, depth
+    assert depth[True] < 0.5, depth
