@@ -102,7 +102,7 @@ def test_coarse_ren_box_heaves_at_the_wave_period():
     # At this resolution a fluid particle under the rising keel crosses into the box (t = 2.6 s, as at dx
     # 0.04 and 0.03 m in the benchmark): the run counts its health failures instead of stopping. (With
     # wall_pressure_floor=0 the same run had none: the Adami extrapolation's suction under the keel is
-    # the suspect; docs/validation/experiments_boxes.md.)
+    # the suspect; docs/validation/experiments.md (boxes in waves).)
     scene = ren2015_box_flume(0.05)
     res = run(scene, t_end=4.4, output_dt=0.02, device="cpu", progress=False, health="count")
     t, y = res.times, res.series["heave"]

@@ -75,7 +75,7 @@ def test_coarse_run_meets_the_first_impact_on_time():
     # 3 layers of water (dx = 0.03 m, 8400 steps): the first impact at sensor 1 within 0.05 s (3 % of
     # the roll period) of the record's 2.375 s, and the run-up standing on the sensor after it (the wet
     # plateau) within 30 % of the measured 0.72 kPa. Driven with the README's sign instead, the sensor
-    # is dry from 2.3 to 2.9 s (docs/validation/experiments_spheric10.md): no impact there at all.
+    # is dry from 2.3 to 2.9 s (docs/validation/experiments.md (SPHERIC 10)): no impact there at all.
     scene = sloshing_spheric_tc10(0.03, t_end=2.8)
     res = ws.run(scene, t_end=2.8, device="cpu", output_dt=0.001, progress=False)
     out = compare(res.times, res.series["p1"], measured_pressure(), smooth=4 * scene.params.fill / scene.c0,

@@ -3,7 +3,8 @@
 ``reorder_every`` sorts the fluid particles by hash-grid cell between blocks of steps
 (:mod:`warpsph.sim.reorder`). Every array indexed by fluid particle must follow the permutation,
 and the hash grid be rebuilt, or an output recorded right after a reorder reads one particle's
-pressure at another's position: the sloshing tank's vertical load was -3 N/m instead of -216.
+pressure at another's position: the sloshing tank's vertical load was -3 N/m instead of -216 (-171
+since the fluid's pressure is floored at floored walls).
 
 How close "equal" is: the reorder falls after the last step before the record, so the state at the
 record is bitwise that of a run without reordering, only permuted (checked below: the final
@@ -26,7 +27,8 @@ import warpsph as ws
 
 RTOL = 1e-6
 EXACT = ("t", "dt", "steps", "fluid_mass", "nonfinite", "max_density_error", "max_compression", "particles_lost",
-         "particles_in_wall", "min_stable_dt", "compartment_changes", "front", "column_height", "tank.angle", "roll")
+         "particles_in_wall", "min_stable_dt", "compartment_changes", "front", "column_height", "tank.angle", "roll",
+         "max_mach", "max_expansion")
 """Series identical after a reorder: the clock, counts, extremes, extents and prescribed motions."""
 
 
@@ -110,7 +112,9 @@ def test_loads_moment_and_probes_right_after_a_reorder(sloshing):
     scene, plain, reordered = sloshing
     # the step that lands on 0.0128 s is step 129: the reorder falls in the launch that reaches it
     assert list(plain.series["steps"]) == list(reordered.series["steps"]) == [0, 129, 258]
-    assert plain.series["tank.fy"][1] == pytest.approx(-216.0, abs=1.0)
+    # -171 N/m for a weight of 188 N/m in the abrupt start's acoustic transient (-216 before the fluid's
+    # pressure was floored at the floored walls, 2026-12-16); the defect recorded -3
+    assert plain.series["tank.fy"][1] == pytest.approx(-171.1, abs=1.0)
     assert_same_record(plain, reordered, 0, scales(scene, 0.03))
     assert_same_record(plain, reordered, 1, scales(scene, 0.03))
 

@@ -33,12 +33,18 @@ COARSE = [
     ("dambreak lobovsky", "warpsph dambreak --case lobovsky --resolution 8"),
     ("slosh", "warpsph slosh --omega 20 --dx 0.01 --periods 2 --plot slosh.png"),
     ("slosh-sweep", "warpsph slosh-sweep --omega 18,20 --dx 0.01 --periods 2 --out sweep"),
-    ("ballast", "warpsph ballast --case 2 --H 0.5 --dx 0.04 --t-end 0.2"),
-    ("ballast-sweep", "warpsph ballast-sweep --cases 1,2 --Hs 0.5 --dx 0.04 --t-end 0.1 --out ballast"),
+    ("ballast", "warpsph ballast --case 2 --H 0.5 --dx 0.04 --thicken-walls --t-end 0.2"),
+    ("ballast-sweep", "warpsph ballast-sweep --cases 1,2 --Hs 0.5 --dx 0.04 --thicken-walls --t-end 0.1 --out ballast"),
+    ("ballast-sweep batched", "warpsph ballast-sweep --cases 1,2 --Hs 0.5 --dx 0.04 --thicken-walls --t-end 0.1 "
+                              "--batch 2 --out ballast_batch"),
     ("ballast-hydrostatics", "warpsph ballast-hydrostatics --Hs 0.25,0.5 --heel-step 5"),
     ("waves", "warpsph waves --dx 0.05 --depth 0.2 --length 2 --period 0.6 --ramp-time 0.3 --probes 0.3,0.5 "
               "--t-end 2.4"),
     ("standing-wave", "warpsph standing-wave --dx 0.05 --depth 0.2 --period 0.5 --t-end 1"),
+    ("waves-box", "warpsph waves-box --experiment ren --dx 0.05 --time-shift 1.6 --t-end 0.85"),
+    ("spheric10", "warpsph spheric10 --dx 0.045 --t-end 2.8 --output-dt 0.01"),
+    ("tuned-tank", "warpsph tuned-tank --liquid none"),
+    ("tuned-tank water", "warpsph tuned-tank --liquid water --dx 0.03 --t-end 0.5"),
 ]
 """Each command at a coarse setting: seconds, not the validated resolution."""
 REFUSED = [
@@ -47,6 +53,8 @@ REFUSED = [
     ("G above the deck", "warpsph ballast-hydrostatics --Hs 0.9"),
     ("resolution 0", "warpsph dambreak --resolution 0"),
     ("unwritable output", "warpsph hydrostatic --csv /proc/no/such.csv"),
+    ("a ship too coarse for its hull walls", "warpsph ballast --case 2 --H 0.5 --dx 0.04 --t-end 0.2"),
+    ("SPHERIC 10 before its first impact", "warpsph spheric10 --t-end 1"),
 ]
 """Inputs refused before anything runs (exit 2, one line saying the fix)."""
 

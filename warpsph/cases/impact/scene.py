@@ -141,7 +141,7 @@ def sloshing_spheric_tc10(dx: float = 0.004, *, t_end: float | None = None, reco
     sqrt(2 g ``fall_height``) (water falling through the tank's height, 3.16 m/s), c0 = 10 v_max = 33.3
     m/s. The bore's front speed 2 sqrt(g fill) of the sloshing tank (1.9 m/s, c0 = 20.9 m/s) is exceeded
     at the impacts: at dx = 0.01 m a particle met the left wall at 3.05 m/s at the third impact and
-    the water there was compressed by 10.4 % (2026-12-16, docs/validation/experiments_spheric10.md).
+    the water there was compressed by 10.4 % (2026-12-16, docs/validation/experiments.md (SPHERIC 10)).
     ``wall_pressure_floor`` (Pa, default 0): as in :func:`warpsph.scenes.sloshing_tank`, walls only push.
     ``physics`` goes to :class:`warpsph.SceneBuilder`.
 

@@ -12,7 +12,7 @@ declared as loads (:mod:`warpsph.features.rigid.loads`): ``restoring_moment(-g S
 The 2D section stands for the tank's 0.062 m width: every constant is divided by it (per metre),
 so the fluid's moment per metre enters as Q_fluid / width. theta is counter-clockwise positive
 and xi runs along the body's +x axis: with these signs the equation integrated from the record's
-xi(t) follows the record's empty-tank roll (docs/validation/experiments_spheric9.md).
+xi(t) follows the record's empty-tank roll (docs/validation/experiments.md (SPHERIC 9)).
 
 Frame: the inner bottom-left corner of the tank at (0, 0) at theta = 0, the axis at
 (length / 2, 0.470).

@@ -356,4 +356,4 @@ def compare(times, series, params: BoxInWavesParams, *, window: tuple[float, flo
 
 ROLL_SIGN = {"ren": 1.0, "hadzic": 1.0}
 """The factor turning each record's roll into counter-clockwise positive, as assumed by default
-(see ``docs/validation/experiments_boxes.md`` for the evidence; the READMEs leave it open)."""
+(see ``docs/validation/experiments.md (boxes in waves)`` for the evidence; the READMEs leave it open)."""
