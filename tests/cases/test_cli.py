@@ -195,5 +195,5 @@ def test_polyline_walls_bound_the_probes_by_their_extent():
 def test_the_readme_commands_are_commands():
     # every `warpsph NAME` of the README's code lines names a registered command
     readme = open(os.path.join(os.path.dirname(__file__), "..", "..", "README.md")).read()
-    names = set(re.findall(r"(?m)(?:^    |&& )warpsph ([a-z][a-z-]*)", readme))
+    names = set(re.findall(r"(?m)(?:^    |&& )warpsph ([a-z][a-z0-9-]*)", readme))
     assert names and names <= set(commands.COMMANDS), names - set(commands.COMMANDS)
