@@ -10,6 +10,7 @@ finite differences, as the Adami wall pressure needs the wall's acceleration.
 import warp as wp
 
 from ...sim.kernels.params import T
+from ...sim.kernels.tables import evaluate_table
 
 
 HARMONIC = wp.constant(0)
@@ -71,32 +72,7 @@ def harmonic_state(t: wp.float64, m: MotionParams):
 @wp.func
 def table_state(t: wp.float64, m: MotionParams):
     """(q, q', q'') of the quintic piece holding t; the end values at rest outside the table."""
-    n = m.coefficients.shape[0]
-    u = (t - m.t0) / m.dt
-    moving = wp.float64(1.0)
-    i = int(0)
-    s = wp.float64(0.0)
-    if u < wp.float64(0.0):
-        moving = wp.float64(0.0)
-    elif u >= wp.float64(n):
-        i = n - 1
-        s = wp.float64(1.0)
-        moving = wp.float64(0.0)
-    else:
-        i = wp.min(int(u), n - 1)
-        s = u - wp.float64(i)
-    c0 = m.coefficients[i, 0]
-    c1 = m.coefficients[i, 1]
-    c2 = m.coefficients[i, 2]
-    c3 = m.coefficients[i, 3]
-    c4 = m.coefficients[i, 4]
-    c5 = m.coefficients[i, 5]
-    q = c0 + s * (c1 + s * (c2 + s * (c3 + s * (c4 + s * c5))))
-    dq = (c1 + s * (wp.float64(2.0) * c2 + s * (wp.float64(3.0) * c3 + s * (wp.float64(4.0) * c4
-                                                                          + s * wp.float64(5.0) * c5)))) / m.dt
-    ddq = (wp.float64(2.0) * c2 + s * (wp.float64(6.0) * c3 + s * (wp.float64(12.0) * c4
-                                                                  + s * wp.float64(20.0) * c5))) / (m.dt * m.dt)
-    return wp.vec3d(q, moving * dq, moving * ddq)
+    return evaluate_table(m.coefficients, 0, m.coefficients.shape[0], m.t0, m.dt, t)
 
 
 @wp.func

@@ -129,6 +129,15 @@ def sum_body_loads(
     partial[tid] = acc
 
 
+@wp.func
+def fluid_load(partial: wp.array(dtype=wp.vec3d), max_chunks: int, b: int):
+    """The fluid's load (F_x, F_y, J) on body b: its chunks' partial sums added in a fixed order."""
+    f = wp.vec3d(wp.float64(0.0), wp.float64(0.0), wp.float64(0.0))
+    for c in range(max_chunks):
+        f = f + partial[b * max_chunks + c]
+    return f
+
+
 @wp.kernel
 def body_accelerations(
     partial: wp.array(dtype=wp.vec3d),
@@ -142,9 +151,7 @@ def body_accelerations(
 ):
     """Fluid load of body b (chunks summed in order) and its acceleration (eqs. 11 and 12)."""
     b = wp.tid()
-    f = wp.vec3d(wp.float64(0.0), wp.float64(0.0), wp.float64(0.0))
-    for c in range(max_chunks):
-        f = f + partial[b * max_chunks + c]
+    f = fluid_load(partial, max_chunks, b)
     loads[b] = f
     m = mass[b]
     fr = free[b]
@@ -301,9 +308,7 @@ def loaded_body_accelerations(functions: tuple) -> wp.Kernel:
         qdd: wp.array(dtype=wp.vec3d),
     ):
         b = wp.tid()
-        f = wp.vec3d(wp.float64(0.0), wp.float64(0.0), wp.float64(0.0))
-        for c in range(max_chunks):
-            f = f + partial[b * max_chunks + c]
+        f = fluid_load(partial, max_chunks, b)
         loads[b] = f
         m = mass[b]
         qb = q[b]
