@@ -69,6 +69,11 @@ class SceneBuilder:
         self._walls: list[tuple[str, np.ndarray, np.ndarray]] = []
         self._box_walls: list[tuple[np.ndarray, np.ndarray]] = []
         self._wall_kinds: list[str] = []
+        self._sides: dict[str, np.ndarray] = {}
+        """Face planes (count, 7) of the wall groups wet on both sides, by group name (t = 0)."""
+        self._side_ends: list[tuple] = []
+        """Open ends of the walls wet on both sides: (middle-line end, direction beyond, wet normal,
+        thickness, group name) (:func:`geometry.extend_sides`)."""
         self.pressure_probes: dict[str, np.ndarray] = {}
         self.elevation_probes: dict[str, float] = {}
         self.extent_probes: dict[str, tuple] = {}
@@ -117,14 +122,27 @@ class SceneBuilder:
 
     # -- walls ---------------------------------------------------------------------------------
     def add_walls(self, *, box=None, polyline=None, thickness: float | None = None, side: str = "right",
-                  open_top: bool = False, name: str = "walls"):
+                  open_top: bool = False, name: str = "walls", two_sided: bool = False):
         """Fixed walls of boundary particles.
 
         ``box=(lo, hi)``: the box is the wet inner face; layers grow outwards (``open_top`` leaves
         out the lid). ``polyline=[...]`` (2D): the line is the wet face and the layers grow on
         ``side`` of the direction of travel (see :mod:`warpsph.geometry`), ``thickness`` deep
         (default: the layers of box walls).
+
+        ``two_sided=True`` (polylines): the wall is wet on both sides (a bulkhead between two
+        tanks). Each of its particles then keeps a wall state per side, each extrapolated only
+        from the water on its side of the wall's face planes, and the fluid on each side meets
+        the state of its own side (docs/walls.md); the wall's other particles and walls it
+        meets at an open end (a floor, a lid) split their sums the same way. The wall need only
+        keep the two waters out of each other's kernel reach: ``thickness`` at least
+        :func:`geometry.two_sided_thickness` (2 layers at h = 1.3 dx), where a one-sided wall
+        between two waters needs 4 (``warpsph.cases.ballast.ship.separating_layers``). Fixed
+        walls and rigid bodies only; not with ``boundary="dynamic"``. Scenes without such walls
+        run the passes they always ran.
         """
+        if two_sided:
+            self._check_two_sided(box, thickness, name)
         pts, vol = self._wall_particles(box=box, polyline=polyline, thickness=thickness, side=side,
                                         open_top=open_top)
         pieces = self._wall_pieces(box=box, polyline=polyline, thickness=thickness, side=side, open_top=open_top)
@@ -132,7 +150,28 @@ class SceneBuilder:
             self._box_walls.append((_vec(box[0], self.dim, "box lo"), _vec(box[1], self.dim, "box hi")))
         self._wall_kinds.append("box" if box is not None else "polyline")
         self._walls.append((name, pts, vol, pieces))
+        if two_sided:
+            self._sides[name] = geometry.wall_sides(polyline, self.dx, thickness, side)
+            self._side_ends.extend((*end, thickness, name) for end in geometry.polyline_ends(polyline, thickness, side))
         return self
+
+    def _check_two_sided(self, box, thickness, name):
+        if box is not None:
+            raise ValueError(f"two_sided=True needs a polyline wall ({name!r} is a box, whose inside is its one wet "
+                             "side); draw a wall wet on both sides with polyline=[...]")
+        if self.physics.boundary != "adami":
+            raise ValueError(f"two_sided=True needs boundary='adami' (this scene has {self.physics.boundary!r}): "
+                             "dynamic boundary particles have no extrapolated state to keep per side")
+        if thickness is None:
+            raise ValueError(f"two-sided wall {name!r}: give its thickness (m), the real one of the plate")
+        least = geometry.two_sided_thickness(self.dx, self.h)
+        if thickness + self.dx < 2.0 * self.h + geometry.TWO_SIDED_MARGIN * self.dx - 1e-9:
+            raise ValueError(
+                f"two-sided wall {name!r} of thickness {thickness:g} m is too thin for dx = {self.dx:g} m: the first "
+                f"rows of water on its two sides, {thickness + self.dx:g} m apart, would be within each other's kernel "
+                f"reach 2h = {2.0 * self.h:g} m (with {geometry.TWO_SIDED_MARGIN:g} dx to spare), where the fluid "
+                f"terms have no side test; it needs at least {least:g} m ({round(least / self.dx)} layers) at this dx, "
+                f"or dx <= {thickness / (2.0 * self.h / self.dx + geometry.TWO_SIDED_MARGIN - 1.0):.4g} m for {thickness:g} m")
 
     def _wall_pieces(self, *, box=None, polyline=None, thickness=None, side="right", open_top=False):
         """Convex pieces of a wall's solid (see :attr:`WallGroup.pieces`)."""
@@ -176,7 +215,7 @@ class SceneBuilder:
 
     def add_rigid_body(self, *, name: str, polylines, thickness, mass: float, inertia: float, cog,
                        dofs=("x", "y", "roll"), side="right", roll: float = 0.0, displace: bool = True,
-                       primary: bool = False, pin=None, loads=()):
+                       primary: bool = False, pin=None, loads=(), release_time: float = 0.0):
         """A free rigid body of wall particles (2D), moving under gravity and the fluid's load.
 
         ``polylines``: each the wet face of a body wall ``thickness`` deep (one value or one per
@@ -198,6 +237,10 @@ class SceneBuilder:
         (``restoring_moment``, ``spring``, ``linear_damping``, ``dry_friction``, ``moving_mass``,
         or ``custom`` with a ``@wp.func`` of your own), per metre of length like ``mass``; they are
         evaluated on the device inside the step. Series: see :mod:`warpsph.features.rigid`.
+
+        ``release_time`` (s, default 0): the body is held where it was placed, at rest, until this
+        time (its load is still summed and reported), then moves freely: a hull that waits while
+        the water round it settles.
         """
         if self.dim != 2:
             raise ValueError("rigid bodies are 2D only (sway, heave, roll)")
@@ -207,6 +250,10 @@ class SceneBuilder:
                                  "leave dofs out (or give dofs=('roll',))")
             dofs = ("roll",)
         free = check_body(name, mass, inertia, dofs)
+        if isinstance(release_time, bool) or not (isinstance(release_time, (int, float)) and math.isfinite(release_time)
+                                                  and release_time >= 0):
+            raise ValueError(f"release_time={release_time!r} of rigid body {name!r} must be a time >= 0 in seconds "
+                             "(0: free from the start)")
         if not np.isfinite(roll):
             raise ValueError(f"roll={roll!r} must be a finite initial heel in radians")
         g0 = _vec(cog, 2, "cog")
@@ -217,6 +264,7 @@ class SceneBuilder:
         loads = check_loads(name, loads, pinned=pin is not None)
         # a pinned body's frame has its origin on the pin: its pose is (pin, roll), its offsets from the pin
         pts, vol, offsets, pieces, outlines = body_particles(polylines, self.dx, thickness, side, origin, roll)
+        sided = self._body_sides(name, polylines, thickness, side, two_sided, origin, roll, offsets)
         if displace:
             for k, (fx, fvol, surf) in enumerate(self._fluid):
                 keep = ~displaced_fluid(fx, pts, outlines, 0.75 * self.dx)
@@ -225,6 +273,9 @@ class SceneBuilder:
         self.add_wall_group(name, pts, vol, pieces)
         if any(b["name"] == name for b in self.bodies):
             raise ValueError(f"a rigid body named {name!r} exists already")
+        if sided is not None:
+            self._sides[name], ends = sided
+            self._side_ends.extend(ends)
         if not self.bodies:
             self._bodies_at = len(self.components)
         arm = g0 - origin
@@ -234,8 +285,44 @@ class SceneBuilder:
             # keys only for bodies that use them: the scenes of free bodies stay as they were
             body.update(pin=None if pin is None else tuple(float(c) for c in origin),
                         cog_offset=tuple(float(c) for c in arm), loads=list(loads))
+        if release_time > 0:
+            body["release_time"] = float(release_time)
         self.bodies.append(body)
         return self
+
+    def _body_sides(self, name, polylines, thickness, side, two_sided, origin, roll, offsets):
+        """(face planes (count, 7) at the initial pose, open ends) of a body's particles, or None
+        when none of its polylines is two-sided. The particles are made as
+        :func:`warpsph.scene.bodies.body_particles` makes them, polyline by polyline."""
+        lines = [polylines] if isinstance(polylines, np.ndarray) and polylines.ndim == 2 else list(polylines)
+        n = len(lines)
+        flags = list(two_sided) if isinstance(two_sided, (list, tuple)) else [two_sided] * n
+        if len(flags) != n or not all(isinstance(f, (bool, np.bool_)) for f in flags):
+            raise ValueError(f"two_sided={two_sided!r} must be True/False or one such value per polyline ({n})")
+        if not any(flags):
+            return None
+        thick = list(thickness) if isinstance(thickness, (list, tuple, np.ndarray)) else [thickness] * n
+        sides_ = list(side) if isinstance(side, (list, tuple)) else [side] * n
+        pts, planes, ends = [], [], []
+        for k, (line, t, sd, flag) in enumerate(zip(lines, thick, sides_, flags)):
+            q, _, pl = geometry.polyline_walls(np.asarray(line, dtype=float), self.dx, t, sd, sides=True)
+            if flag:
+                self._check_two_sided(None, t, f"{name}[{k}]")
+                ends.extend((*end, t, name) for end in geometry.polyline_ends(np.asarray(line, dtype=float), t, sd))
+            else:
+                pl[:] = 0.0
+            pts.append(q)
+            planes.append(pl)
+        pts = np.concatenate(pts)
+        kept = geometry.first_of_groups(pts, 0.6 * self.dx)
+        if not np.array_equal(pts[kept] - np.asarray(origin, dtype=float), offsets):
+            raise RuntimeError(f"rigid body {name!r}: the face planes do not follow its particles")
+        planes = geometry.turn_sides(np.concatenate(planes)[kept], roll)
+        c, s_ = math.cos(roll), math.sin(roll)
+        turn = np.array([[c, -s_], [s_, c]])
+        o = np.asarray(origin, dtype=float)
+        ends = [(o + turn @ (m - o), turn @ u, turn @ n_a, t, key) for m, u, n_a, t, key in ends]
+        return planes, ends
 
     # -- probes --------------------------------------------------------------------------------
     def add_pressure_probe(self, name: str, point):
@@ -311,6 +398,7 @@ class SceneBuilder:
         self._check_fluid_in_walls(fx, wx)
         self._check_bodies_apart(groups, wx)
         self._check_probes(wx)
+        sides = self._side_specs(groups, wx)
 
         height = float(max(f[2] - f[0][:, 1].min() + 0.5 * self.dx for f in self._fluid))
         phys = self.physics
@@ -332,10 +420,37 @@ class SceneBuilder:
             wall_groups=groups, domain=(_pad3(lo[None])[0], _pad3(hi[None])[0]),
             pressure_probes={k: _pad3(v[None])[0] for k, v in self.pressure_probes.items()},
             elevation_probes=dict(self.elevation_probes), extent_probes=dict(self.extent_probes),
-            components=self._component_specs(), width=self.width, name=self.name,
+            components=self._component_specs() + sides, width=self.width, name=self.name,
             params=dict(self.params) if isinstance(self.params, dict) else self.params,
         )
         return scene
+
+    def _side_specs(self, groups, wx) -> list[ComponentSpec]:
+        """The specs of the wall groups wet on both sides, or split by the end of such a wall: each
+        group's face planes at t = 0 (warpsph.sim.model.wall_sides reads them)."""
+        if not self._sides:
+            return []
+        sides = np.zeros((len(wx), geometry.SIDE_COLUMNS))
+        owner = np.empty(len(wx), dtype=object)
+        for g in groups:
+            owner[g.start:g.start + g.count] = g.name
+            if g.name in self._sides:
+                sides[g.start:g.start + g.count] = self._sides[g.name]
+        bodies = {b["name"] for b in self.bodies}
+        fixed = np.array([o not in bodies for o in owner])
+
+        def eligible(key):
+            # a body's wall ends reach its own particles; a fixed wall's, every fixed wall
+            return owner == key if key in bodies else fixed
+
+        sides = geometry.extend_sides(wx, sides, self._side_ends, 2.0 * self.h, eligible)
+        specs = []
+        for g in groups:
+            part = sides[g.start:g.start + g.count]
+            if np.any(part[:, 6] != geometry.ONE_SIDED):
+                specs.append(ComponentSpec("warpsph.sim.solver", "TwoSidedWalls", {"group": g.name, "sides": part},
+                                           placement={"group": "name", "sides": "fixed"}))
+        return specs
 
     def _component_specs(self) -> list[ComponentSpec]:
         specs = list(self.components)

@@ -184,6 +184,30 @@ def lowest_hull_point(y_cog, roll, H: float, beam: float, depth: float) -> np.nd
     return np.min(lows, axis=0)
 
 
+def floor_clearance(case: int, *, params: ShipSpec | dict | None = None, flume: str = "reference",
+                    rho0: float = 1000.0, step_deg: float = 1.0) -> tuple[float, float]:
+    """Least height (m) of the hull's lowest point above the tank floor over every heel from 0 to 180
+    deg, the hull floating freely in still water at each (Archimedes at that heel; the ballast's
+    shift changes the heel it settles at, not the draft at a given heel), and the heel (rad) where
+    it occurs. Negative: a hull rolling through that heel would ground. Independent of H: at a given
+    heel the floating pose depends only on the hull's outline and total mass.
+    """
+    p = ship_spec(params, flume=flume)
+    m = ship_mass(case, p, rho0)
+    half, depth = 0.5 * p.hull.beam, p.hull.depth
+    outline = box(-half, half, 0.0, depth)
+    worst, where = math.inf, 0.0
+    for heel in np.radians(np.arange(0.0, 180.0 + 1e-9, step_deg)):
+        c, s = math.cos(heel), math.sin(heel)
+        turned = outline @ np.array([[c, -s], [s, c]]).T
+        # the still-water level above the turned outline's lowest point that displaces the mass
+        low = float(turned[:, 1].min())
+        clearance = p.tank.water_depth - (level_for_area(turned, m.total / rho0) - low)
+        if clearance < worst:
+            worst, where = clearance, float(heel)
+    return worst, where
+
+
 def _signed_gz_table(case, H, p, rho0):
     table = np.radians(np.linspace(-80.0, 80.0, 321))
     # righting_lever is positive when it rights on either side; the moment's sign follows the heel

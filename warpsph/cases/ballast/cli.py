@@ -19,7 +19,7 @@ from ..commands import (add_common, command, emit, physics_args, physics_kwargs,
 from . import plots, study
 from .analysis import hydrostatics, righting_lever
 from .scene import ballast_ship
-from .ship import ShipSpec, check_cog_height, resolve_walls
+from .ship import FLUMES, ShipSpec, check_cog_height, resolve_walls
 
 PHYSICS_DEFAULTS = {"wall_pressure_floor": 0.0}
 """The physics the ship's scene takes where the user gives none (shown in --help); c0 is the reference's."""
@@ -57,6 +57,7 @@ def _scene_kwargs(a) -> dict:
     kw["heel"] = math.radians(a.heel_deg)
     kw["flap"] = not a.no_flap
     kw["thicken_walls"] = a.thicken_walls
+    kw["flume"] = a.flume
     return kw
 
 
@@ -66,6 +67,10 @@ def _ship_args(p):
     g.add_argument("--heel-deg", type=float, default=0.0,
                    help="initial heel of the hull about G in degrees, CCW positive like the roll series (default 0)")
     g.add_argument("--no-flap", action="store_true", help="calm water: the flap stays a fixed wall")
+    g.add_argument("--flume", choices=sorted(FLUMES), default="reference", help=(
+        "reference: 0.5 m of water, the paper's figure; deep: 1 m of water, every case clear of the floor at any "
+        "heel, the hull held until 1 s, the flap from 1.5 s (assets/ballast_flume_deep.json; its study runs "
+        "--t-end 20)"))
     g.add_argument("--thicken-walls", action="store_true",
                    help="at a dx too coarse for the hull's walls (above 0.01 m at h = 1.3 dx), run the ship with the "
                         "walls thickened to what dx holds, another ship, reported in the JSON and CSV (default: refuse)")

@@ -23,7 +23,7 @@ def run_flume(dx: float | None = None, device: str = "cpu", *, t_end: float = 8.
     flap, tank, probes = scene.params.flap, scene.params.tank, scene.params.probes
     theory = flap_wave(math.radians(flap.amplitude_deg), flap.period, tank.water_depth, hinge_height=flap.hinge_height)
     if window is None:
-        t0 = flap.ramp_time + max(probes) / theory.group_velocity + flap.period
+        t0 = flap.start_time + flap.ramp_time + max(probes) / theory.group_velocity + flap.period
         window = (t0, t_end)
     if window[1] - window[0] < flap.period:
         raise ValueError(f"t_end={t_end} s leaves less than one wave period after the front passed "

@@ -112,10 +112,14 @@ def _flume(b: SceneBuilder, p: ShipSpec, hull_box=None, *, sea_where=None, flap_
         b.add_fluid_box((x1, 0.0), (L, depth), surface=depth)
     b.add_walls(polyline=[(-back, 0.0), (L, 0.0), (L, height)], side="right", name="tank")
     hinge = float(flap.hinge_height)
-    b.add_walls(polyline=[(0.0, 0.0), (0.0, height)], side="left", name="flap")
+    if hinge > 0:
+        # a flap hinged above the floor: the wall below its hinge stays put
+        b.add_walls(polyline=[(0.0, 0.0), (0.0, hinge)], side="left", name="flap_base")
+    b.add_walls(polyline=[(0.0, hinge), (0.0, height)], side="left", name="flap")
     if flap_moves and flap.amplitude_deg != 0:
         b.add_component(prescribed_rotation("flap", pivot=(0.0, hinge), amplitude=math.radians(flap.amplitude_deg),
-                                            omega=2 * math.pi / flap.period, ramp_time=flap.ramp_time))
+                                            omega=2 * math.pi / flap.period, ramp_time=flap.ramp_time,
+                                            start_time=flap.start_time))
     b.add_component(damping_zone(L - tank.damping_length, L, beta_max=tank.damping_rate, name="beach"))
 
 
@@ -222,13 +226,16 @@ def _heeled_sea(b: SceneBuilder, p: ShipSpec, cog, heel: float, H: float, flap_m
 def ballast_ship(case: int = 1, H: float = 0.5, dx: float | None = None, *, heel: float = 0.0, flap: bool = True,
                  wall_pressure_floor: float | None = 0.0, params: ShipSpec | dict | None = None,
                  c0: float | None = None, thicken_walls: bool = False,
-                 probes=(2.0, 2.5, 3.0), **physics) -> Scene:
+                 probes=(2.0, 2.5, 3.0), flume: str = "reference", **physics) -> Scene:
     """The paper's 2D ship in the flap wave tank, ``case`` 1, 2 or 3, G ``H`` m above the keel.
 
     ``dx`` (m, default the reference 0.01), ``c0`` (m/s, default the reference's), ``params``:
     overrides of ``assets/ballast_ship.json`` (nested dicts) or a whole
     :class:`warpsph.cases.ballast.ship.ShipSpec`; ``probes``: x of the free-surface elevation probes
-    ``eta_X`` (m from the flap); ``physics`` goes to :class:`warpsph.SceneBuilder`.
+    ``eta_X`` (m from the flap); ``physics`` goes to :class:`warpsph.SceneBuilder`. ``flume``:
+    "reference" (0.5 m of water, the paper's figure) or "deep" (1 m of water, where every case can
+    roll through 90 deg clear of the floor; the hull held until ``hull.release_time``, the flap
+    started at ``flap.start_time``: ``assets/ballast_flume_deep.json``), ``params`` on top of it.
 
     Walls wet on both sides need :func:`warpsph.cases.ballast.ship.separating_layers` particle
     layers (4 at h = 1.3 dx). A ``dx`` too coarse for the hull's walls (``hull.wall``, 0.04 m: dx
@@ -257,7 +264,7 @@ def ballast_ship(case: int = 1, H: float = 0.5, dx: float | None = None, *, heel
     the static fluid moment about G at the initial heel, -Delta g GZ(heel) (N m per metre, CCW), from
     :func:`warpsph.cases.ballast.analysis.righting_lever`.
     """
-    p = ship_spec(params)
+    p = ship_spec(params, flume=flume)
     if not (isinstance(H, (int, float)) and math.isfinite(H)):
         raise ValueError(f"H={H!r} must be the height of G above the keel in metres")
     if isinstance(heel, bool) or not (isinstance(heel, (int, float)) and math.isfinite(heel)):
@@ -317,7 +324,8 @@ def ballast_ship(case: int = 1, H: float = 0.5, dx: float | None = None, *, heel
         shift = np.array([0.0, cog[1] - (keel + H)])
         lines = [(np.asarray(line, float) + shift).tolist() for line in lines]
     b.add_rigid_body(name="hull", polylines=lines, thickness=thick, side=sides, mass=hull.mass,
-                     inertia=hull.inertia, cog=cog, dofs=("x", "y", "roll"), roll=float(heel), primary=True)
+                     inertia=hull.inertia, cog=cog, dofs=("x", "y", "roll"), roll=float(heel), primary=True,
+                     release_time=hull.release_time)
     ballast_laid = 0.0
     for inside in tanks.tanks:
         x0, x1, y0, y1 = inside
@@ -355,12 +363,13 @@ def _thin_hull_message(case: int, H: float, drawn: ShipSpec, built: ShipSpec, b:
 
 
 def wave_flume(dx: float | None = None, *, params: ShipSpec | dict | None = None, c0: float | None = None,
-               probes=(2.0, 2.5, 3.0), **physics) -> Scene:
+               probes=(2.0, 2.5, 3.0), flume: str = "reference", **physics) -> Scene:
     """The ballast ship's wave tank without the ship: flap, still water, damping zone, probes ``eta_X``.
 
-    ``dx``, ``c0``, ``params`` as for :func:`ballast_ship`; ``scene.params`` is a :class:`BallastFlumeParams`.
+    ``dx``, ``c0``, ``params``, ``flume`` as for :func:`ballast_ship`; ``scene.params`` is a
+    :class:`BallastFlumeParams`.
     """
-    p = ship_spec(params)
+    p = ship_spec(params, flume=flume)
     b, dx = _builder(dx, p, c0, physics)
     _flume(b, p)
     for x in probes:

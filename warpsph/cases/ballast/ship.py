@@ -52,6 +52,8 @@ class FlapSpec(CaseParams):
     """Period T (s)."""
     ramp_time: float
     """Duration of the (1 - cos) ramp r(t) (s); 0: abrupt."""
+    start_time: float = 0.0
+    """Time the flap starts (s): it waits upright until then, and r and the sine run in t - start_time."""
 
 
 @dataclass(frozen=True)
@@ -70,6 +72,9 @@ class HullSpec(CaseParams):
     """Net mass without ballast water (kg/m)."""
     inertia: float
     """Net moment of inertia about G without ballast water (kg m^2/m)."""
+    release_time: float = 0.0
+    """Time the hull is released (s): it is held at its start pose, at rest, until then while the
+    water round it settles (the seam of the heeled lattices, the start's acoustic transient)."""
 
 
 @dataclass(frozen=True)
@@ -206,10 +211,38 @@ def reference_params(overrides: dict | None = None) -> ShipSpec:
     return ShipSpec.load(overrides)
 
 
-def ship_spec(params: ShipSpec | dict | None = None) -> ShipSpec:
-    """``params`` itself when it is a :class:`ShipSpec`, else the reference case with ``params`` as
-    overrides (nested dicts)."""
-    return params if isinstance(params, ShipSpec) else ShipSpec.load(params)
+FLUMES = {"reference": None, "deep": "ballast_flume_deep.json"}
+"""The flumes the ship sails in, as overrides of the reference case: "reference" (0.5 m of water,
+the paper's figure) and "deep" (1 m of water, the hull held until the sea settles; the asset's
+"source" says why each number)."""
+
+
+def flume_overrides(flume: str) -> dict:
+    """The overrides of ``assets/ballast_ship.json`` that make the flume ``flume`` (a key of :data:`FLUMES`)."""
+    if flume not in FLUMES:
+        raise ValueError(f"flume={flume!r} is not a flume of the ballast study: use one of {sorted(FLUMES)}")
+    if FLUMES[flume] is None:
+        return {}
+    data = json.loads(asset_path(FLUMES[flume]).read_text())
+    return {k: v for k, v in data.items() if k in SECTIONS}
+
+
+def _nested(base: dict, top: dict) -> dict:
+    out = {k: dict(v) if isinstance(v, dict) else v for k, v in base.items()}
+    for k, v in top.items():
+        out[k] = {**out[k], **v} if isinstance(v, dict) and isinstance(out.get(k), dict) else v
+    return out
+
+
+def ship_spec(params: ShipSpec | dict | None = None, *, flume: str = "reference") -> ShipSpec:
+    """``params`` itself when it is a :class:`ShipSpec`, else the reference case in ``flume`` (a key
+    of :data:`FLUMES`) with ``params`` as overrides (nested dicts) on top."""
+    if isinstance(params, ShipSpec):
+        if flume != "reference":
+            raise ValueError(f"flume={flume!r} with a whole ShipSpec as params: the spec already says its flume; "
+                             "pass overrides (a dict) instead, or leave flume out")
+        return params
+    return ShipSpec.load(_nested(flume_overrides(flume), params or {}))
 
 
 @dataclass(frozen=True)

@@ -23,7 +23,7 @@ def motion_params(motion: Motion, device) -> motion_kernels.MotionParams:
     """The device struct of ``motion`` (its table copied to ``device``)."""
     m = motion_kernels.MotionParams()
     m.kind = int(motion.kind)
-    for key in ("amplitude", "omega", "phase", "amplitude2", "phase2", "ramp_time", "t0", "dt"):
+    for key in ("amplitude", "omega", "phase", "amplitude2", "phase2", "ramp_time", "start", "t0", "dt"):
         setattr(m, key, wp.float64(getattr(motion, key)))
     m.coefficients = wp.array(np.ascontiguousarray(motion.coefficients, dtype=np.float64), dtype=wp.float64,
                               device=device)
@@ -93,9 +93,11 @@ class DrivenRotation(_Driven, Component):
 class PrescribedRotation(DrivenRotation):
     """A :class:`DrivenRotation` by theta = A r(t) sin(omega t + phase) (see :func:`prescribed_rotation`)."""
 
-    def __init__(self, solver, *, group, pivot, amplitude, omega, phase, ramp_time, name):
+    def __init__(self, solver, *, group, pivot, amplitude, omega, phase, ramp_time, name, start_time=0.0):
         motion = Motion(HARMONIC, "rad", amplitude=float(amplitude), omega=float(omega), phase=float(phase),
-                        ramp_time=float(ramp_time), source=f"harmonic {amplitude:g} rad at {omega:g} rad/s")
+                        ramp_time=float(ramp_time), start=float(start_time),
+                        source=f"harmonic {amplitude:g} rad at {omega:g} rad/s"
+                        + (f" from t = {start_time:g} s" if start_time else ""))
         super().__init__(solver, group=group, pivot=pivot, motion=motion, name=name)
         self.amplitude, self.omega, self.phase, self.ramp_time = amplitude, omega, phase, ramp_time
         self.passes = [f"prescribed_rotation({group})"]

@@ -29,6 +29,8 @@ class MotionParams:
     amplitude2: wp.float64
     phase2: wp.float64
     ramp_time: wp.float64
+    start: wp.float64
+    """Time (s) before which a formula's q = 0 at rest; it runs in t - start after it."""
     t0: wp.float64
     """Time of the table's first node (s)."""
     dt: wp.float64
@@ -80,7 +82,9 @@ def motion_state(t: wp.float64, m: MotionParams):
     """(q, q', q'') of the motion at time t, in float64."""
     if m.kind == TABLE:
         return table_state(t, m)
-    return harmonic_state(t, m)
+    if t < m.start:
+        return wp.vec3d(wp.float64(0.0), wp.float64(0.0), wp.float64(0.0))
+    return harmonic_state(t - m.start, m)
 
 
 @wp.kernel

@@ -25,7 +25,7 @@ ends at rest, which :meth:`Motion.covers` and the component's warning report).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -57,6 +57,9 @@ class Motion:
     """p2 (rad)."""
     ramp_time: float = 0.0
     """T_r (s) of the smooth start (0: none)."""
+    start: float = 0.0
+    """Time (s) at which a formula starts: before it q = 0 at rest, after it the formula (its ramp
+    included) runs in t - start (a flap that waits while the water settles)."""
     t0: float = 0.0
     """Time of the table's first node (s)."""
     dt: float = 1.0
@@ -85,7 +88,8 @@ class Motion:
     def extremes(self, t_end: float | None = None) -> tuple[float, float, float]:
         """Largest |q|, |q'|, |q''| over [0, t_end] (default: the record, or the ramp and two periods)."""
         if t_end is None:
-            t_end = self.end if math.isfinite(self.end) else self.ramp_time + 4.0 * math.pi / max(self.omega, 1e-9)
+            t_end = self.end if math.isfinite(self.end) else (self.start + self.ramp_time
+                                                               + 4.0 * math.pi / max(self.omega, 1e-9))
         dt = self.dt / 4.0 if self.kind == TABLE else 2.0 * math.pi / max(self.omega, 1e-9) / 400.0
         t = np.linspace(0.0, t_end, int(min(max(t_end / dt, 100), 2_000_000)) + 1)
         q, dq, ddq = self.evaluate(t)
@@ -93,11 +97,13 @@ class Motion:
 
 
 def harmonic(amplitude: float, *, omega: float | None = None, period: float | None = None, phase: float = 0.0,
-             ramp_time: float = 0.0, amplitude2: float = 0.0, phase2: float = 0.0, unit: str = "rad") -> Motion:
+             ramp_time: float = 0.0, amplitude2: float = 0.0, phase2: float = 0.0, unit: str = "rad",
+             start: float = 0.0) -> Motion:
     """q = r(t) a1 sin(omega t + p1) + r(t)^2 a2 sin(2 omega t + p2) (see the module docstring).
 
     ``amplitude`` a1 and ``amplitude2`` a2 in the unit of q (``unit``: "rad" or "m"); ``omega``
-    (rad/s) or ``period`` (s); phases in rad; ``ramp_time`` (s) of the smooth start, 0 for none.
+    (rad/s) or ``period`` (s); phases in rad; ``ramp_time`` (s) of the smooth start, 0 for none;
+    ``start`` (s): q = 0 at rest before it, the formula in t - start after it.
     """
     _check_unit(unit)
     if (omega is None) == (period is None):
@@ -107,16 +113,19 @@ def harmonic(amplitude: float, *, omega: float | None = None, period: float | No
             raise ValueError(f"period={period} must be a positive time (s)")
         omega = 2.0 * math.pi / period
     for key, val in (("amplitude", amplitude), ("omega", omega), ("phase", phase), ("ramp_time", ramp_time),
-                     ("amplitude2", amplitude2), ("phase2", phase2)):
+                     ("amplitude2", amplitude2), ("phase2", phase2), ("start", start)):
         if not (isinstance(val, (int, float)) and math.isfinite(val)):
             raise ValueError(f"{key}={val!r} must be a finite number")
     if not omega > 0:
         raise ValueError(f"omega={omega} must be a positive frequency (rad/s)")
     if ramp_time < 0:
         raise ValueError(f"ramp_time={ramp_time} must not be negative (s)")
+    if start < 0:
+        raise ValueError(f"start={start} must not be negative (s)")
     text = f"harmonic a1={amplitude:g} {unit}, omega={omega:g} rad/s" + (f", a2={amplitude2:g}" if amplitude2 else "")
     return Motion(HARMONIC, unit, amplitude=float(amplitude), omega=float(omega), phase=float(phase),
-                  amplitude2=float(amplitude2), phase2=float(phase2), ramp_time=float(ramp_time), source=text)
+                  amplitude2=float(amplitude2), phase2=float(phase2), ramp_time=float(ramp_time),
+                  start=float(start), source=text + (f", from t = {start:g} s" if start else ""))
 
 
 def record(times, values, *, unit: str = "rad", noise: float | None = None, zero_at_start: bool = True,
@@ -221,6 +230,10 @@ def ramp(t, ramp_time: float):
 
 
 def _harmonic(t, m: Motion):
+    if m.start:
+        waiting = t < m.start
+        q, dq, ddq = _harmonic(np.maximum(t - m.start, 0.0), replace(m, start=0.0))
+        return np.where(waiting, 0.0, q), np.where(waiting, 0.0, dq), np.where(waiting, 0.0, ddq)
     r, dr, ddr = ramp(t, m.ramp_time)
     w = m.omega
     s1, c1 = np.sin(w * t + m.phase), np.cos(w * t + m.phase)

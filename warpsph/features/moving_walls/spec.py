@@ -18,29 +18,37 @@ from .motion import Motion
 
 
 def prescribed_rotation(group: str, *, pivot, amplitude: float, omega: float, phase: float = 0.0,
-                        ramp_time: float = 0.0, name: str | None = None) -> ComponentSpec:
+                        ramp_time: float = 0.0, start_time: float = 0.0, name: str | None = None) -> ComponentSpec:
     """Spec of a wall group rotating about ``pivot`` (x, y) with theta = A r(t) sin(omega t + phase).
 
-    ``amplitude`` in rad, ``omega`` in rad/s, ``ramp_time`` (s) of the smooth start (0: none). The
+    ``amplitude`` in rad, ``omega`` in rad/s, ``ramp_time`` (s) of the smooth start (0: none),
+    ``start_time`` (s): the walls wait at theta = 0 until then and the motion runs in t - start_time. The
     group's particles are where the scene put them at theta = 0. Series (``name`` defaults to the
     group's): ``NAME.angle`` (rad) and ``NAME.moment`` (N m, per unit depth in 2D: the fluid's moment
     on the group about the pivot, positive counter-clockwise, paper eq. 16).
     """
-    for key, val in (("amplitude", amplitude), ("omega", omega), ("phase", phase), ("ramp_time", ramp_time)):
+    for key, val in (("amplitude", amplitude), ("omega", omega), ("phase", phase), ("ramp_time", ramp_time),
+                     ("start_time", start_time)):
         if not np.isfinite(val):
             raise ValueError(f"{key}={val} must be finite")
     if omega < 0:
         raise ValueError(f"omega={omega} must not be negative (rad/s)")
     if ramp_time < 0:
         raise ValueError(f"ramp_time={ramp_time} must not be negative (s)")
+    if start_time < 0:
+        raise ValueError(f"start_time={start_time} must not be negative (s)")
     pivot = np.asarray(pivot, dtype=float).ravel()
     if pivot.shape != (2,):
         raise ValueError(f"pivot={pivot.tolist()} must be a 2D point (x, y)")
-    return ComponentSpec("warpsph.features.moving_walls.component", "PrescribedRotation",
-                         dict(group=group, pivot=pivot, amplitude=float(amplitude), omega=float(omega),
-                              phase=float(phase), ramp_time=float(ramp_time), name=name or group),
-                         placement=dict(group="name", pivot="point", amplitude="fixed", omega="fixed",
-                                        phase="fixed", ramp_time="fixed", name="name"))
+    kwargs = dict(group=group, pivot=pivot, amplitude=float(amplitude), omega=float(omega), phase=float(phase),
+                  ramp_time=float(ramp_time), name=name or group)
+    placement = dict(group="name", pivot="point", amplitude="fixed", omega="fixed", phase="fixed",
+                     ramp_time="fixed", name="name")
+    if start_time:
+        # only when set: the specs of the scenes without a wait stay as they were
+        kwargs["start_time"], placement["start_time"] = float(start_time), "fixed"
+    return ComponentSpec("warpsph.features.moving_walls.component", "PrescribedRotation", kwargs,
+                         placement=placement)
 
 
 def rotation_angle(t, amplitude, omega, phase=0.0, ramp_time=0.0):

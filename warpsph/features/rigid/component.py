@@ -112,13 +112,16 @@ class BodyLoads:
                                 device=device)
         """Shift along x (m) of each body's batch member (0 outside a batch): the loads see the pose
         less this, in the member's own frame, shape (bodies,)."""
+        self.release = wp.array(np.array([b.get("release_time", 0.0) for b in bodies], np.float64),
+                                dtype=wp.float64, device=device)
+        """Time each body is released (s): before it the body is held where the scene put it, shape (bodies,)."""
         self.external = wp.zeros(len(bodies), dtype=wp.vec4d, device=device)
         """Declared loads and a pinned body's weight (F_x, F_y in N/m, moment in N m/m, added inertia in
         kg m^2/m) at the last evaluation, shape (bodies,)."""
 
     def inputs(self, partial, max_chunks, mass, inertia, free, gravity_y, clock, q, qd, fluid_loads, qdd):
         return [partial, max_chunks, mass, inertia, free, self.cog_offset, self.frame_x, wp.float64(gravity_y), clock,
-                q, qd, self.load_body, self.group_first, self.group_count, self.params, self.rows, fluid_loads,
+                q, qd, self.release, self.load_body, self.group_first, self.group_count, self.params, self.rows, fluid_loads,
                 self.external, qdd]
 
 
@@ -126,6 +129,8 @@ class RigidBodies(Component):
     """All free rigid bodies of a scene (one component, one launch per pass for every body)."""
 
     needs_wall_forces = True
+    turns_wall_planes = True
+    """Two-sided body walls' face planes turn with the body (warpsph.sim.solver.Solver.turn_wall_planes)."""
 
     def __init__(self, solver, *, bodies: list[dict]):
         super().__init__(solver)
@@ -170,6 +175,10 @@ class RigidBodies(Component):
         """Moment of inertia about G (kg m^2 per metre), shape (bodies,)."""
         self.free = wp.array(np.array([b["free"] for b in bodies], np.float64), dtype=wp.vec3d, device=d)
         """1 for a free, 0 for a locked degree of freedom (x, y, roll), shape (bodies,)."""
+        self.release = wp.array(np.array([b.get("release_time", 0.0) for b in bodies], np.float64),
+                                dtype=wp.float64, device=d)
+        """Time each body is released (s, 0: from the start); before it the body is held where the
+        scene put it (its load still reported), shape (bodies,)."""
         self.q0 = np.array([[b["cog"][0], b["cog"][1], b["roll"]] for b in bodies], dtype=np.float64)
         self.qdd = wp.zeros(nb, dtype=wp.vec3d, device=d)
         """Latest body acceleration (m/s^2, m/s^2, rad/s^2), shape (bodies,); one copy, read in
@@ -208,6 +217,7 @@ class RigidBodies(Component):
             self.extra = BodyLoads(bodies, d)
             self.passes.append("body_loads")
         self._warned_end = False
+        self._planes = solver.body_wall_planes(self.wall_index.numpy(), self.body_of.numpy(), self.q0[:, 2])
 
     @property
     def moved_groups(self) -> list[str]:
@@ -239,6 +249,8 @@ class RigidBodies(Component):
         self._launch(rigid_kernels.place_body_walls, self.n_particles,
                      [self.body_r, self.body_of, self.wall_index, s.model.n_fluid, state.body_q, self.qd_pred,
                       self.qdd, state.x, state.v, s.v_eval, state.a])
+        if self._planes is not None:
+            s.turn_wall_planes(self._planes, state)
 
     def after_forces(self, state):
         s = self.solver
@@ -251,7 +263,7 @@ class RigidBodies(Component):
         if self.extra is None:
             self._launch(rigid_kernels.body_accelerations, self.n_bodies,
                          [self.partial, self.max_chunks, self.mass, self.inertia, self.free,
-                          wp.float64(self.gravity_y), self.loads, self.qdd])
+                          wp.float64(self.gravity_y), s.clock, self.release, self.loads, self.qdd])
         else:
             self._launch(self.extra.kernel, self.n_bodies,
                          self.extra.inputs(self.partial, self.max_chunks, self.mass, self.inertia, self.free,

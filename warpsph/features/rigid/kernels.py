@@ -138,6 +138,15 @@ def fluid_load(partial: wp.array(dtype=wp.vec3d), max_chunks: int, b: int):
     return f
 
 
+@wp.func
+def held_or_free(free: wp.vec3d, t: wp.float64, release: wp.float64):
+    """The free-DOF mask, or zeros while the body is held (t before its release time): a body
+    starting at rest then stays exactly where the scene put it, its load still summed."""
+    if t < release:
+        return wp.vec3d(wp.float64(0.0), wp.float64(0.0), wp.float64(0.0))
+    return free
+
+
 @wp.kernel
 def body_accelerations(
     partial: wp.array(dtype=wp.vec3d),
@@ -146,15 +155,18 @@ def body_accelerations(
     inertia: wp.array(dtype=wp.float64),
     free: wp.array(dtype=wp.vec3d),
     gravity_y: wp.float64,
+    clock: wp.array(dtype=wp.float64),
+    release: wp.array(dtype=wp.float64),
     loads: wp.array(dtype=wp.vec3d),
     qdd: wp.array(dtype=wp.vec3d),
 ):
-    """Fluid load of body b (chunks summed in order) and its acceleration (eqs. 11 and 12)."""
+    """Fluid load of body b (chunks summed in order) and its acceleration (eqs. 11 and 12); none
+    before the body's release time."""
     b = wp.tid()
     f = fluid_load(partial, max_chunks, b)
     loads[b] = f
     m = mass[b]
-    fr = free[b]
+    fr = held_or_free(free[b], clock[T], release[b])
     qdd[b] = wp.vec3d(fr[0] * f[0] / m, fr[1] * (f[1] / m + gravity_y), fr[2] * f[2] / inertia[b])
 
 
@@ -298,6 +310,7 @@ def loaded_body_accelerations(functions: tuple) -> wp.Kernel:
         clock: wp.array(dtype=wp.float64),
         q: wp.array(dtype=wp.vec3d),
         qd: wp.array(dtype=wp.vec3d),
+        release: wp.array(dtype=wp.float64),
         load_body: wp.array(dtype=wp.int32),
         group_first: wp.array(dtype=wp.int32),
         group_count: wp.array(dtype=wp.int32),
@@ -327,7 +340,7 @@ def loaded_body_accelerations(functions: tuple) -> wp.Kernel:
                 if load_body[l] == b:
                     ext = ext + wp.static(functions[k])(l, t, q_own, vb, gravity_y, prm, rows)
         external[b] = ext
-        fr = free[b]
+        fr = held_or_free(free[b], t, release[b])
         qdd[b] = wp.vec3d(fr[0] * (f[0] + ext[0]) / m, fr[1] * ((f[1] + ext[1]) / m + gravity_y),
                           fr[2] * (f[2] + ext[2]) / (inertia[b] + ext[3]))
 
