@@ -29,6 +29,8 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from ...tables import evaluate_rows, hermite_rows
+
 HARMONIC = 0
 TABLE = 1
 
@@ -76,7 +78,7 @@ class Motion:
         t = np.asarray(t, dtype=float)
         if self.kind == HARMONIC:
             return _harmonic(t, self)
-        return _table(t, self.t0, self.dt, self.coefficients)
+        return evaluate_rows(self.coefficients, self.t0, self.dt, t)
 
     def covers(self, t_end: float) -> None:
         """ValueError if a run to ``t_end`` (s) would go past the end of the record."""
@@ -179,7 +181,7 @@ def record(times, values, *, unit: str = "rad", noise: float | None = None, zero
                          f"{MAX_TABLE_INTERVALS}: give a larger table_dt")
     nodes = t[0] + span * np.arange(n + 1) / n
     vals = [np.asarray(spline(nodes, nu), dtype=float) for nu in (0, 1, 2)]
-    coeffs = hermite_coefficients(*vals, span / n)
+    coeffs = hermite_rows(*vals, span / n)
     return Motion(TABLE, unit, t0=float(t[0] - time_shift), dt=span / n, coefficients=coeffs,
                   end=float(t[-1] - time_shift),
                   source=f"{source}: {t.size} samples over {t[0]:g}..{t[-1]:g} s"
@@ -205,18 +207,6 @@ def read_record(path, *, time_column: int = 0, value_column: int = 1, scale: flo
         raise ValueError(f"{path}: no numeric rows with columns {time_column} and {value_column}")
     a = np.array(rows)
     return a[:, 0], a[:, 1] * scale
-
-
-def hermite_coefficients(q, dq, ddq, dt: float) -> np.ndarray:
-    """(n, 6) monomial coefficients in s of the quintic Hermite pieces through nodes ``q, dq, ddq`` (n + 1)."""
-    p0, p1 = q[:-1], q[1:]
-    v0, v1 = dt * dq[:-1], dt * dq[1:]
-    a0, a1 = dt * dt * ddq[:-1], dt * dt * ddq[1:]
-    d = p1 - p0
-    c3 = 10 * d - 6 * v0 - 4 * v1 - 1.5 * a0 + 0.5 * a1
-    c4 = -15 * d + 8 * v0 + 7 * v1 + 1.5 * a0 - a1
-    c5 = 6 * d - 3 * v0 - 3 * v1 - 0.5 * a0 + 0.5 * a1
-    return np.stack([p0, v0, 0.5 * a0, c3, c4, c5], axis=1)
 
 
 def ramp(t, ramp_time: float):
@@ -245,21 +235,6 @@ def _harmonic(t, m: Motion):
     dq = a1 * (dr * s1 + r * w * c1) + a2 * (dR * s2 + 2 * w * R * c2)
     ddq = a1 * (ddr * s1 + 2 * dr * w * c1 - r * w * w * s1) + a2 * (ddR * s2 + 4 * w * dR * c2 - 4 * w * w * R * s2)
     return q, dq, ddq
-
-
-def _table(t, t0, dt, c):
-    n = c.shape[0]
-    u = (t - t0) / dt
-    i = np.clip(np.floor(u).astype(np.int64), 0, n - 1)
-    s = u - i
-    before, after = u < 0, u > n
-    s = np.where(before, 0.0, np.where(after, 1.0, s))
-    k = c[i]
-    q = k[..., 0] + s * (k[..., 1] + s * (k[..., 2] + s * (k[..., 3] + s * (k[..., 4] + s * k[..., 5]))))
-    dq = (k[..., 1] + s * (2 * k[..., 2] + s * (3 * k[..., 3] + s * (4 * k[..., 4] + s * 5 * k[..., 5])))) / dt
-    ddq = (2 * k[..., 2] + s * (6 * k[..., 3] + s * (12 * k[..., 4] + s * 20 * k[..., 5]))) / (dt * dt)
-    rest = before | after
-    return q, np.where(rest, 0.0, dq), np.where(rest, 0.0, ddq)
 
 
 def _check_unit(unit):

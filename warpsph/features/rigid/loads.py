@@ -24,6 +24,7 @@ import math
 import numpy as np
 
 from ...scene.bodies import LOAD_PARAMS, BodyLoad
+from ...tables import evaluate_rows, hermite_rows  # noqa: F401 (evaluate_rows: the twin, named here for users)
 
 _FUNCS = "warpsph.features.rigid.kernels"
 _DOF = {"x": 0, "y": 1, "roll": 2}
@@ -132,33 +133,3 @@ def moving_mass(mass: float, times, xi, *, dxi=None, ddxi=None, table_dt: float 
     rows = hermite_rows(*vals, h)
     return BodyLoad("moving_mass", (m,), f"{_FUNCS}:moving_mass_load", rows=rows, t0=float(nodes[0]), dt=float(h),
                     end=float(nodes[-1]), label=f"moving mass {m:g} kg ({source})")
-
-
-def hermite_rows(q, dq, ddq, dt: float) -> np.ndarray:
-    """(n - 1, 6) rows of the quintic pieces matching (q, q', q'') at n nodes ``dt`` apart
-    (s in [0, 1] over each interval; :mod:`warpsph.sim.kernels.tables`)."""
-    q, dq, ddq = (np.asarray(a, dtype=float) for a in (q, dq, ddq))
-    q0, q1 = q[:-1], q[1:]
-    d0, d1 = dt * dq[:-1], dt * dq[1:]
-    a0, a1 = dt * dt * ddq[:-1], dt * dt * ddq[1:]
-    dq_ = q1 - q0
-    c3 = 10.0 * dq_ - 6.0 * d0 - 4.0 * d1 - 1.5 * a0 + 0.5 * a1
-    c4 = -15.0 * dq_ + 8.0 * d0 + 7.0 * d1 + 1.5 * a0 - a1
-    c5 = 6.0 * dq_ - 3.0 * d0 - 3.0 * d1 - 0.5 * a0 + 0.5 * a1
-    return np.stack([q0, d0, 0.5 * a0, c3, c4, c5], axis=1)
-
-
-def evaluate_rows(rows: np.ndarray, t0: float, dt: float, t) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(q, q', q'') at times ``t``: the NumPy twin of :func:`warpsph.sim.kernels.tables.evaluate_table`."""
-    t = np.asarray(t, dtype=float)
-    n = rows.shape[0]
-    u = (t - t0) / dt
-    before, after = u < 0, u >= n
-    i = np.clip(np.floor(u).astype(np.int64), 0, n - 1)
-    s = np.where(before, 0.0, np.where(after, 1.0, u - i))
-    c = rows[i]
-    q = c[..., 0] + s * (c[..., 1] + s * (c[..., 2] + s * (c[..., 3] + s * (c[..., 4] + s * c[..., 5]))))
-    dq = (c[..., 1] + s * (2 * c[..., 2] + s * (3 * c[..., 3] + s * (4 * c[..., 4] + s * 5 * c[..., 5])))) / dt
-    ddq = (2 * c[..., 2] + s * (6 * c[..., 3] + s * (12 * c[..., 4] + s * 20 * c[..., 5]))) / (dt * dt)
-    rest = before | after
-    return q, np.where(rest, 0.0, dq), np.where(rest, 0.0, ddq)

@@ -5,9 +5,9 @@ s = (t - t0) / dt - i in [0, 1] (the quintic Hermite pieces that match q, q', q'
 each interval, so q is C2). Several tables share one 2D array: a table is its first row and its
 row count. Before the table q holds its first value at rest, after it its last value at rest.
 
-The host builds the rows (:func:`warpsph.features.rigid.loads.hermite_rows`, the motions' tables of
+The host builds the rows (:func:`warpsph.tables.hermite_rows`, for the motions' tables of
 :mod:`warpsph.features.moving_walls.motion`); the NumPy twin of
-:func:`evaluate_table` is :func:`warpsph.features.rigid.loads.evaluate_rows`.
+:func:`evaluate_table` is :func:`warpsph.tables.evaluate_rows`.
 """
 
 import warp as wp
