@@ -171,7 +171,8 @@ class SceneBuilder:
                 f"rows of water on its two sides, {thickness + self.dx:g} m apart, would be within each other's kernel "
                 f"reach 2h = {2.0 * self.h:g} m (with {geometry.TWO_SIDED_MARGIN:g} dx to spare), where the fluid "
                 f"terms have no side test; it needs at least {least:g} m ({round(least / self.dx)} layers) at this dx, "
-                f"or dx <= {thickness / (2.0 * self.h / self.dx + geometry.TWO_SIDED_MARGIN - 1.0):.4g} m for {thickness:g} m")
+                f"or dx <= {thickness / (2.0 * self.h / self.dx + geometry.TWO_SIDED_MARGIN - 1.0):.4g} m "
+                f"for {thickness:g} m")
 
     def _wall_pieces(self, *, box=None, polyline=None, thickness=None, side="right", open_top=False):
         """Convex pieces of a wall's solid (see :attr:`WallGroup.pieces`)."""
@@ -215,7 +216,7 @@ class SceneBuilder:
 
     def add_rigid_body(self, *, name: str, polylines, thickness, mass: float, inertia: float, cog,
                        dofs=("x", "y", "roll"), side="right", roll: float = 0.0, displace: bool = True,
-                       primary: bool = False, pin=None, loads=(), release_time: float = 0.0):
+                       primary: bool = False, pin=None, loads=(), release_time: float = 0.0, two_sided=False):
         """A free rigid body of wall particles (2D), moving under gravity and the fluid's load.
 
         ``polylines``: each the wet face of a body wall ``thickness`` deep (one value or one per
@@ -241,6 +242,10 @@ class SceneBuilder:
         ``release_time`` (s, default 0): the body is held where it was placed, at rest, until this
         time (its load is still summed and reported), then moves freely: a hull that waits while
         the water round it settles.
+
+        ``two_sided``: one value or one per polyline; True marks walls wet on both sides (a hull
+        plate with the sea outside and ballast inside, a bulkhead), as in :meth:`add_walls`; their
+        face planes turn with the body.
         """
         if self.dim != 2:
             raise ValueError("rigid bodies are 2D only (sway, heave, roll)")

@@ -20,6 +20,37 @@ def _floats(a: np.ndarray, device) -> wp.array:
     return wp.array(np.ascontiguousarray(a, dtype=np.float32), dtype=float, device=device)
 
 
+WALL_SIDES_SPEC = ("warpsph.sim.solver", "TwoSidedWalls")
+"""(module, factory) of the component spec by which a scene declares the face planes of a wall group
+wet on both sides (:meth:`warpsph.SceneBuilder.add_walls` ``two_sided=True``)."""
+
+
+def wall_sides(scene: Scene) -> np.ndarray | None:
+    """The face planes of every wall particle at t = 0 (n_wall, 7) (see
+    :func:`warpsph.scene.geometry.wall_sides`; mode 0 for one-sided walls), or None when the scene
+    has no wall wet on both sides."""
+    specs = [s for s in scene.components if (s.module, s.factory) == WALL_SIDES_SPEC]
+    if not specs:
+        return None
+    groups = {g.name: g for g in scene.wall_groups}
+    out = np.zeros((scene.n_wall, 7))
+    for spec in specs:
+        name = spec.kwargs["group"]
+        if name not in groups:
+            raise ValueError(f"two-sided walls {name!r}: the scene has no wall group of that name")
+        g = groups[name]
+        sides = np.asarray(spec.kwargs["sides"], dtype=float)
+        if sides.shape != (g.count, 7):
+            raise ValueError(f"two-sided walls {name!r}: face planes of shape {sides.shape} for {g.count} particles")
+        out[g.start:g.start + g.count] = sides
+    if scene.dim != 2:
+        raise ValueError("two-sided walls are 2D only")
+    if scene.boundary != "adami":
+        raise ValueError(f"two-sided walls need boundary='adami' (the scene has {scene.boundary!r}): dynamic boundary "
+                         "particles have no extrapolated state to keep per side")
+    return out
+
+
 def fluid_params(scene: Scene) -> FluidParams:
     """The kernels' constants of a scene: the physics options they read by name
     (:func:`warpsph.config.device_options`), and those derived from the scene."""
@@ -56,6 +87,9 @@ class Model:
         kind = np.concatenate([np.full(self.n_fluid, 0), np.full(self.n_wall, 1)]).astype(np.int32)
         self.kind = wp.array(kind, dtype=wp.int32, device=self.device)
         """Particle kind, 0 fluid or 1 wall, shape (n,)."""
+        self.wall_sides = wall_sides(scene)
+        """Face planes of the wall particles at t = 0 (n_wall, 7) when some walls are wet on both
+        sides (:func:`wall_sides`), else None."""
         self.params = fluid_params(scene)
         """Constants of the fluid passes (:class:`warpsph.sim.kernels.params.FluidParams`)."""
         lo, hi = scene.domain

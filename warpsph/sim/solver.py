@@ -10,7 +10,8 @@ One step (kick-drift-kick, one force evaluation)::
     kick_drift          fluid: v += dt/2 a, x += dt v, rho += dt/2 drho; predict v, rho at t + dt
     kinematics          components: wall positions, velocities, accelerations at t + dt
     grid build          hash grid over all particles
-    boundary            walls: Adami pressure extrapolation (or dynamic boundary density)
+    boundary            walls: Adami pressure extrapolation (or dynamic boundary density); with
+                        walls wet on both sides, a state per side (wall_pressure_two_sided)
     continuity_and_momentum   fluid: a, drho at t + dt
     [wall_forces]       walls: fluid load on every wall particle (when a component needs it)
     after_forces        components (rigid bodies integrate here)
@@ -26,6 +27,7 @@ from functools import partial
 import numpy as np
 import warp as wp
 
+from ..scene.geometry import turn_sides
 from .component import Component
 from .kernels import fluid as fluid_kernels
 from .kernels import integrate
@@ -34,6 +36,18 @@ from .kernels.neighbours import NeighbourGrid, Particles
 from .model import Model
 from .reorder import CellReorder
 from .state import State
+
+
+class TwoSidedWalls(Component):
+    """A wall group wet on both sides, as the scene declares it (``SceneBuilder.add_walls(...,
+    two_sided=True)``): its face planes at t = 0 (``sides``, (count, 7), see
+    :func:`warpsph.scene.geometry.wall_sides`). It runs nothing itself; the solver, seeing any,
+    runs the two-sided wall passes for the whole scene (:mod:`warpsph.sim.kernels.walls`)."""
+
+    def __init__(self, solver, *, group: str, sides):
+        super().__init__(solver)
+        self.group = group
+        self.passes = []
 
 
 class Solver:
@@ -96,15 +110,23 @@ class Solver:
         self._wall_pressure_pass = self._neighbour_launch(wall_kernels.wall_pressure, self.tiled)
         self._dynamic_wall_density_pass = self._neighbour_launch(wall_kernels.dynamic_wall_density_rate, False)
         self._wall_forces_pass = self._neighbour_launch(wall_kernels.wall_forces, self.tiled)
+        self.two_sided = model.wall_sides is not None
+        """Whether some walls are wet on both sides: then the wall and fluid passes are their
+        two-sided variants (a state per side of each such wall particle)."""
+        if self.two_sided:
+            self._init_two_sided()
         if d.is_cuda:
             tiles = (model.n_fluid + integrate.KICK_TILE - 1) // integrate.KICK_TILE
             self._kick_pass = partial(self._launch_tiled, integrate.kick_tiled, tiles, lanes=integrate.KICK_TILE)
         else:
             self._kick_pass = partial(self._launch, integrate.kick, model.n_fluid)
-        self.passes = ["hash_grid", "continuity_and_momentum", "kick_drift_kick", "stable_time_step"]
-        self.passes.insert(1, "wall_pressure" if model.scene.boundary == "adami" else "dynamic_wall_density")
+        suffix = "_two_sided" if self.two_sided else ""
+        self.passes = ["hash_grid", "continuity_and_momentum" + suffix, "kick_drift_kick", "stable_time_step"]
+        self.passes.insert(1, "wall_pressure" + suffix if model.scene.boundary == "adami" else "dynamic_wall_density")
         self.components: list[Component] = [self._make_component(spec) for spec in model.scene.components]
         """The scene's feature components, in the order the scene declared them."""
+        if self.two_sided:
+            self._check_two_sided_moves()
         for c in self.components:
             self.passes.extend(c.passes)
         self.fluid_ids = wp.array(np.arange(model.n_fluid, dtype=np.int32), dtype=wp.int32, device=d)
@@ -112,10 +134,105 @@ class Solver:
         self._reorder = None
         self.wall_forces_every_step = any(c.needs_wall_forces for c in self.components)
         if self.wall_forces_every_step:
-            self.passes.insert(3, "wall_forces")
+            self.passes.insert(3, "wall_forces" + suffix)
         if self.tiled:
-            self.passes = [p + " (tiled)" if p in ("continuity_and_momentum", "wall_pressure", "wall_forces") else p
-                           for p in self.passes]
+            tiled = ("continuity_and_momentum", "wall_pressure", "wall_forces")
+            self.passes = [p + " (tiled)" if p.removesuffix("_two_sided") in tiled else p for p in self.passes]
+
+    # -- walls wet on both sides ------------------------------------------------------------------
+    def _init_two_sided(self):
+        m = self.model
+        d = m.device
+        n, nw = m.n, m.n_wall
+        host = m.wall_sides
+        sides = wall_kernels.WallSides()
+        sides.plane1 = wp.array(host[:, 0:3].astype(np.float32), dtype=wp.vec3, device=d)
+        sides.plane2 = wp.array(host[:, 3:6].astype(np.float32), dtype=wp.vec3, device=d)
+        sides.mode = wp.array(host[:, 6].astype(np.int32), dtype=wp.int32, device=d)
+        self.wall_sides = sides
+        """Face planes of the wall particles now (:class:`warpsph.sim.kernels.fluid.WallSides`); rigid
+        bodies turn theirs with their roll."""
+        self.p_back = wp.zeros(n, dtype=float, device=d)
+        """Side-B pressure of the two-sided wall particles (Pa), shape (n,), wall part."""
+        self.rho_back = wp.zeros(n, dtype=float, device=d)
+        """Side-B density of the two-sided wall particles (kg/m^3), shape (n,), wall part."""
+        self.wall_viscous_v_back = wp.zeros(max(nw, 1), dtype=wp.vec3, device=d)
+        """Side-B no-slip velocity of the two-sided wall particles (m/s), shape (n_wall,)."""
+        self._wall_pressure_pass = self._neighbour_launch(wall_kernels.wall_pressure_two_sided, self.tiled)
+        self._fluid_pass = self._neighbour_launch(fluid_kernels.continuity_and_momentum_two_sided, self.tiled)
+        self._wall_forces_pass = self._neighbour_launch(wall_kernels.wall_forces_two_sided, self.tiled)
+
+    def _check_two_sided_moves(self):
+        host = self.model.wall_sides
+        sided = {g.name for g in self.model.scene.wall_groups if np.any(host[g.start:g.start + g.count, 6] != 0)}
+        for c in self.components:
+            moved = sorted(set(c.moved_groups) & sided)
+            if moved and not getattr(c, "turns_wall_planes", False):
+                raise NotImplementedError(
+                    f"wall groups {moved} are wet on both sides and moved by {type(c).__name__}, which does not turn "
+                    "their face planes: two-sided walls may be fixed or belong to a rigid body")
+
+    def body_wall_planes(self, wall_index: np.ndarray, body_of: np.ndarray, roll0: np.ndarray):
+        """What :meth:`turn_wall_planes` needs for the two-sided particles among a rigid-body
+        component's (``wall_index``, ``body_of``: each body particle's wall index and body; ``roll0``:
+        each body's initial roll, rad), or None when none of them is two-sided."""
+        if not self.two_sided:
+            return None
+        host = self.model.wall_sides
+        sel = np.flatnonzero(host[wall_index, 6] != 0)
+        if len(sel) == 0:
+            return None
+        w = np.asarray(wall_index)[sel]
+        b = np.asarray(body_of)[sel]
+        # the planes in the body frame: turned back by their body's initial roll
+        upright = turn_sides(host[w], -np.asarray(roll0, dtype=float)[b])
+        d = self.model.device
+        return dict(dim=len(w), body_of=wp.array(b.astype(np.int32), dtype=wp.int32, device=d),
+                    wall_index=wp.array(w.astype(np.int32), dtype=wp.int32, device=d),
+                    plane1=wp.array(upright[:, 0:3].astype(np.float32), dtype=wp.vec3, device=d),
+                    plane2=wp.array(upright[:, 3:6].astype(np.float32), dtype=wp.vec3, device=d))
+
+    def turn_wall_planes(self, planes: dict, state: State):
+        """Turn the face planes of two-sided body particles with their bodies' roll in ``state``
+        (``planes`` from :meth:`body_wall_planes`); a rigid-body component calls it in its kinematics."""
+        self._launch(wall_kernels.turn_wall_planes, planes["dim"],
+                     [planes["body_of"], planes["wall_index"], state.body_q, planes["plane1"], planes["plane2"],
+                      self.wall_sides])
+
+    def _back(self, state: State, kind: str) -> Particles:
+        """The particles with the walls' side-B state: all of it ("back"), or only the no-slip
+        velocity, the fluid's own p and rho kept ("back_fluid")."""
+        key = (kind, id(state))
+        if key not in self._structs:
+            p = Particles()
+            front = self._particles(state)
+            for name in ("x", "v", "rho", "p", "mass", "kind", "n_fluid"):
+                setattr(p, name, getattr(front, name))
+            if kind == "back":
+                p.rho = self.rho_back
+                p.p = self.p_back
+            p.wall_viscous_v = self.wall_viscous_v_back
+            self._structs[key] = (state, p)
+        return self._structs[key][1]
+
+    def _two_sided_own(self, state: State, kind: str, own):
+        """The own argument of a two-sided pass ("walls", "rates" or "loads") at ``state``."""
+        key = ("two_sided_" + kind, id(state), id(own))
+        if key not in self._structs:
+            if kind == "walls":
+                arg = wall_kernels.TwoSidedWalls()
+                arg.accel = own
+            elif kind == "rates":
+                arg = fluid_kernels.TwoSidedRates()
+                arg.rates = own
+            else:
+                arg = wall_kernels.TwoSidedLoads()
+                arg.force = own
+                arg.back_fluid = self._back(state, "back_fluid")
+            arg.sides = self.wall_sides
+            arg.back = self._back(state, "back")
+            self._structs[key] = ((state, own), arg)
+        return self._structs[key][1]
 
     def _make_component(self, spec) -> Component:
         # the feature's module (and its Warp kernels) loads only for scenes that declare it
@@ -186,7 +303,10 @@ class Solver:
         if m.n_wall == 0:
             return
         if m.scene.boundary == "adami":
-            self._wall_pressure_pass(m.n_wall, state_out, state_out.a)
+            own = state_out.a
+            if self.two_sided:
+                own = self._two_sided_own(state_out, "walls", own)
+            self._wall_pressure_pass(m.n_wall, state_out, own)
         else:
             self._dynamic_wall_density_pass(m.n_wall, state_out, state_out.drho)
             self._launch(wall_kernels.dynamic_wall_state, m.n_wall,
@@ -200,11 +320,17 @@ class Solver:
             rates.accel = state_out.a
             rates.drho = state_out.drho
             self._structs[key] = (state_out, rates)
-        self._fluid_pass(self.model.n_fluid, state_out, self._structs[key][1])
+        own = self._structs[key][1]
+        if self.two_sided:
+            own = self._two_sided_own(state_out, "rates", own)
+        self._fluid_pass(self.model.n_fluid, state_out, own)
 
     def compute_wall_forces(self, state: State):
         """Fluid load on every wall particle, from the inputs of the last force evaluation."""
-        self._wall_forces_pass(self.model.n_wall, state, self.wall_force)
+        own = self.wall_force
+        if self.two_sided:
+            own = self._two_sided_own(state, "loads", own)
+        self._wall_forces_pass(self.model.n_wall, state, own)
 
     def _evaluate(self, state_in: State, state_out: State):
         m = self.model

@@ -179,3 +179,88 @@ The tiled kernel (one tile per fluid particle, its lanes splitting the neighbour
 scenes of a few thousand particles, where a thread per particle leaves a GPU idle while each thread
 walks its ~20 neighbours one after the other.
 """
+
+
+# -- walls wet on both sides ---------------------------------------------------------------------------
+# A wall particle of a thin wall (a bulkhead, a hull plate) has water on both sides within its
+# reach. It carries a state for each side: side A (its wall's wet face) in the arrays of
+# Particles as every wall particle, side B in a second Particles struct ("back") whose p, rho and
+# wall_viscous_v hold the state extrapolated from the water behind it. Each pair term takes the
+# state of the side its fluid particle is on, so that each side's wall pressure draws only on the
+# water of that side. These kernels form a Warp module of their own, compiled only for scenes with
+# such walls: the other scenes run the passes above, unchanged.
+
+TWO_SIDED_MODULE = "warpsph.sim.kernels.two_sided_walls"
+"""The Warp module of the two-sided wall passes (walls wet on both sides)."""
+
+
+def two_sided_struct(cls):
+    """``@wp.struct`` in the Warp module of the two-sided wall passes."""
+    return wp.struct(cls, module=TWO_SIDED_MODULE)
+
+
+@two_sided_struct
+class WallSides:
+    """The face planes of the wall particles (2D; see :func:`warpsph.scene.geometry.wall_sides`)."""
+
+    plane1: wp.array(dtype=wp.vec3)
+    """(n_x, n_y, c) of each wall particle: the unit normal towards side A and the particle's
+    distance from its wall's middle line along it (m), shape (n_wall,)."""
+    plane2: wp.array(dtype=wp.vec3)
+    """A second plane, as ``plane1`` (the same plane away from corners), shape (n_wall,)."""
+    mode: wp.array(dtype=wp.int32)
+    """0 one-sided (no side test), 1 behind both planes is side B, 2 behind either plane is side B,
+    shape (n_wall,)."""
+
+
+@wp.func(module=TWO_SIDED_MODULE)
+def behind(sides: WallSides, w: int, xw: wp.vec3, x: wp.vec3):
+    """Whether the point x is on side B of wall particle w (at xw); False for one-sided walls."""
+    mode = sides.mode[w]
+    if mode == 0:
+        return False
+    r = x - xw
+    p1 = sides.plane1[w]
+    p2 = sides.plane2[w]
+    d1 = r[0] * p1[0] + r[1] * p1[1] + p1[2]
+    d2 = r[0] * p2[0] + r[1] * p2[1] + p2[2]
+    if mode == 1:
+        return d1 < 0.0 and d2 < 0.0
+    return d1 < 0.0 or d2 < 0.0
+
+
+@two_sided_struct
+class TwoSidedRates:
+    """The own argument of the two-sided fluid pass."""
+
+    rates: FluidRates
+    sides: WallSides
+    back: Particles
+    """The particles with the side-B state of the wall particles in p, rho and wall_viscous_v
+    (their fluid entries unused)."""
+
+
+@wp.func(module=TWO_SIDED_MODULE)
+def start_two_sided(me: Centre, particles: Particles, own: TwoSidedRates, prm: FluidParams):
+    return start_with_gravity(me, particles, own.rates, prm)
+
+
+@wp.func(module=TWO_SIDED_MODULE)
+def add_neighbour_two_sided(me: Centre, j: int, particles: Particles, own: TwoSidedRates, prm: FluidParams,
+                            s: FluidSums):
+    """:func:`add_neighbour`, with the side-B state of a wall particle that fluid particle me is behind."""
+    if particles.kind[j] != FLUID:
+        if behind(own.sides, j - particles.n_fluid, particles.x[j], me.x):
+            return add_neighbour(me, j, own.back, own.rates, prm, s)
+    return add_neighbour(me, j, particles, own.rates, prm, s)
+
+
+@wp.func(module=TWO_SIDED_MODULE)
+def write_rates_two_sided(me: Centre, particles: Particles, own: TwoSidedRates, prm: FluidParams, s: FluidSums):
+    write_rates(me, particles, own.rates, prm, s)
+
+
+continuity_and_momentum_two_sided = neighbour_pass(
+    "continuity_and_momentum_two_sided", module=TWO_SIDED_MODULE, over="fluid", own=TwoSidedRates, sums=FluidSums,
+    start=start_two_sided, visit=add_neighbour_two_sided, lane_total=lane_total, finish=write_rates_two_sided)
+""":data:`continuity_and_momentum` for scenes with walls wet on both sides (:class:`TwoSidedRates`)."""
