@@ -28,6 +28,7 @@ import time
 import numpy as np
 
 import warpsph as ws
+from warpsph.errors import SimulationError
 from warpsph.cases.ballast.coupled import coupled_roll
 from warpsph.cases.ballast.ship import ballast_tanks
 
@@ -56,6 +57,7 @@ def main(argv=None):
     p.add_argument("--free", type=float, default=3.0, help="time after the release (s)")
     p.add_argument("--damping", type=float, default=70.7, help="roll damping for the model (N m s/m, docs/validation/ballast.md)")
     p.add_argument("--out", required=True)
+    p.add_argument("--append", action="store_true", help="keep the rows already in OUT/small_heel.json")
     a = p.parse_args(argv)
     os.makedirs(a.out, exist_ok=True)
     # a shorter flume than the study's: calm water needs no wave run-up, only room round the hull
@@ -63,13 +65,25 @@ def main(argv=None):
     rows = []
     print(f"{'heel deg':>8s} {'rate 1/s':>9s} {'window s':>12s} {'tilt/dx':>7s} {'model qs':>8s} {'model':>7s} "
           f"{'model+damp':>10s} {'wall s':>7s}", flush=True)
+    path = os.path.join(a.out, "small_heel.json")
+    if a.append and os.path.exists(path):
+        with open(path) as f:
+            rows = json.load(f)["rows"]
     for deg in (float(v) for v in a.heels.split(",")):
         heel = math.radians(deg)
         scene = ws.scenes.ballast_ship(a.case, a.H, dx=a.dx, heel=heel, flap=False, flume="deep", params=params,
                                        thicken_walls=True)
         ship = scene.params.ship
         t0 = time.perf_counter()
-        res = ws.run(scene, t_end=a.hold + a.free, device=a.device, output_dt=0.02)
+        stopped = ""
+        try:
+            res = ws.run(scene, t_end=a.hold + a.free, device=a.device, output_dt=0.02)
+        except SimulationError as err:
+            # a hull heeled far enough splashes its ballast into the tank top; the growth fit needs
+            # only the record up to 4 times the start, which the output written so far holds
+            if err.result is None:
+                raise
+            res, stopped = err.result, str(err).split(";")[0]
         wall = time.perf_counter() - t0
         t, roll = res.times, res.series["roll"]
         rate, t_hi = fit_rate(t, roll, a.hold, heel)
@@ -77,17 +91,17 @@ def main(argv=None):
         damped = coupled_roll(a.case, a.H, params=ship, roll_damping=a.damping, tank_damping_ratio=0.05)
         tank = ballast_tanks(a.case, ship).tanks
         tilt = (tank[0][1] - tank[0][0]) * math.sin(heel) if tank else 0.0
-        row = {"heel_deg": deg, "rate": rate, "window": [a.hold, t_hi], "surface_tilt_m": tilt, "tilt_over_dx": tilt / a.dx,
+        row = {"command": "python " + " ".join([sys.argv[0]] + (argv or sys.argv[1:])), "heel_deg": deg, "rate": rate, "window": [a.hold, t_hi], "surface_tilt_m": tilt, "tilt_over_dx": tilt / a.dx,
                "GM_as_built": plain.GM, "model_quasi_static_rate": plain.quasi_static_rate,
                "model_rate": plain.growth_rate, "model_rate_damped": damped.growth_rate,
                "roll_at_release": float(np.interp(a.hold, t, roll)), "max_abs_roll_deg": float(np.degrees(np.abs(roll).max())),
-               "fluid_particles": res.stats.get("fluid_particles"), "steps": res.stats.get("steps"), "wall_s": wall,
+               "stopped": stopped, "fluid_particles": res.stats.get("fluid_particles"), "steps": res.stats.get("steps"), "wall_s": wall,
                "times": t.tolist(), "roll": roll.tolist()}
         rows.append(row)
         print(f"{deg:8.2f} {rate if rate is not None else float('nan'):9.3f} {a.hold:5.2f}-{t_hi:5.2f} "
               f"{tilt / a.dx:7.2f} {plain.quasi_static_rate:8.3f} {plain.growth_rate:7.3f} {damped.growth_rate:10.3f} "
               f"{wall:7.1f}", flush=True)
-        with open(os.path.join(a.out, "small_heel.json"), "w") as f:
+        with open(path, "w") as f:
             json.dump({"command": "python " + " ".join([sys.argv[0]] + (argv or sys.argv[1:])),
                        "device": res.stats.get("device"), "date": datetime.date.today().isoformat(),
                        "case": a.case, "H": a.H, "dx": a.dx, "params": params, "rows": rows}, f, indent=1)

@@ -173,7 +173,7 @@ def ship_walls(physics: dict, dx: float) -> dict:
 
     hf = ws.config.PhysicsOptions(**physics).smoothing_factor()
     drawn = ShipSpec.load()
-    built, changed = resolve_walls(drawn, dx, hf * dx)
+    built, changed, _ = resolve_walls(drawn, dx, hf * dx)
     rows = []
     for H in (0.25, 0.375, 0.5, 0.625):
         for case in (1, 2, 3):

@@ -53,8 +53,9 @@ def test_ship_starts_in_balance(case):
     fx = scene.fluid_x
     inside = (np.abs(fx[:, 0] - xc) < 0.55) & (fx[:, 1] > keel)
     masses = scene.params.masses
-    # walls wet on both sides are thick enough that no wall particle sees both waters (4 layers)
-    assert scene.params.thickened_walls["hull.wall"] == (0.04, pytest.approx(0.08))
+    # the hull's 0.04 m walls, 2 layers at dx = 0.02 m, stand: two-sided, each side's wall state
+    # from its own water (a one-sided wall between two waters would need 4 layers)
+    assert "hull.wall" not in scene.params.thickened_walls and "hull.wall" in scene.params.two_sided_walls
     # the ballast water is fluid particles of the right mass, enclosed by the hull
     assert scene.fluid_mass[inside].sum() == pytest.approx(masses.ballast, rel=1e-9)
     res = ws.run(scene, t_end=0.004, output_dt=0.002)
@@ -84,7 +85,8 @@ def test_capsize_is_detected_and_the_run_carries_on():
 
 def test_sweep_writes_its_table_and_each_run_s_stats(tmp_path):
     # one short run through the study (what ballast-sweep does): the table row, the run's series and
-    # its stats with the hydrostatics of the ship as built (walls thickened at dx = 0.05 m)
+    # its stats with the hydrostatics of the ship as built (walls thickened at dx = 0.05 m to 2
+    # layers, the least of a two-sided wall)
     csv = tmp_path / "table.csv"
     sweep = ws.sweeps.ballast([1], [0.5], dx=0.05, t_end=0.02, output_dt=0.01, csv=str(csv),
                               series_dir=str(tmp_path / "runs"), scene_kwargs={"thicken_walls": True})
@@ -92,9 +94,9 @@ def test_sweep_writes_its_table_and_each_run_s_stats(tmp_path):
     assert (row["case"], row["H"], row["steps"]) == (1, 0.5, sweep.runs[0].stats["steps"])
     assert csv.read_text().splitlines()[0].startswith("case,H,max_roll_deg")
     stats = json.loads((tmp_path / "runs" / "case1_H0.5.json").read_text())["stats"]
-    wide, _ = resolve_walls(reference_params(), 0.05, 1.3 * 0.05)
+    wide, _, _ = resolve_walls(reference_params(), 0.05, 1.3 * 0.05)
     assert stats["hydrostatics"]["GM"] == pytest.approx(hydrostatics(1, 0.5, params=wide).GM, rel=1e-12)
-    assert stats["thickened_walls"]["hull.wall"] == [0.04, pytest.approx(0.2)]
+    assert stats["thickened_walls"]["hull.wall"] == [0.04, pytest.approx(0.1)]
     assert (tmp_path / "runs" / "case1_H0.5.csv").exists()
 
 
@@ -103,15 +105,18 @@ def test_a_dx_too_coarse_for_the_hull_walls_is_refused_unless_thickened(tmp_path
     from warpsph.cases.ballast.ship import smallest_dx_for_hull_walls
     from warpsph.io.csv import read_notes, read_series
 
-    # the 0.04 m walls need 4 layers at h = 1.3 dx: dx = 0.01 m holds them, 0.04 m would make them 0.16 m
+    # two-sided, the 0.04 m walls need wall + dx >= 2h + dx/4 at h = 1.3 dx: dx <= 0.04 / 1.85; one-sided
+    # (4 layers) dx <= 0.01 m; at dx = 0.04 m they would become 2 layers, 0.08 m
     spec = reference_params()
-    assert smallest_dx_for_hull_walls(spec, 1.3) == pytest.approx(0.01)
-    assert "hull.wall" not in resolve_walls(spec, 0.01, 0.013)[1]
+    assert smallest_dx_for_hull_walls(spec, 1.3) == pytest.approx(0.04 / 1.85)
+    assert smallest_dx_for_hull_walls(spec, 1.3, two_sided=False) == pytest.approx(0.01)
+    assert "hull.wall" not in resolve_walls(spec, 0.02, 0.026)[1]
+    assert "hull.wall" in resolve_walls(spec, 0.02, 0.026, two_sided=False)[1]
     drawn = hydrostatics(2, 0.5, params=spec).GM
     thick = hydrostatics(2, 0.5, params=resolve_walls(spec, 0.04, 0.052)[0]).GM
-    with pytest.raises(ValueError, match=r"dx <= 0\.01 m, or pass thicken_walls=True") as info:
+    with pytest.raises(ValueError, match=r"dx <= 0\.02162 m, or pass thicken_walls=True") as info:
         ws.scenes.ballast_ship(case=2, H=0.5, dx=0.04)
-    assert "0.16 m" in str(info.value) and f"GM {thick:.3f} m instead of {drawn:.3f} m" in str(info.value)
+    assert "0.08 m" in str(info.value) and f"GM {thick:.3f} m instead of {drawn:.3f} m" in str(info.value)
     with pytest.raises(ValueError, match="--thicken-walls"):
         cmd_ballast(["--case", "2", "--H", "0.5", "--dx", "0.04", "--t-end", "0.01"])
     # asked for: the JSON summary and the series CSV carry the thickened ship and the GM it gives
@@ -121,8 +126,8 @@ def test_a_dx_too_coarse_for_the_hull_walls_is_refused_unless_thickened(tmp_path
     out = json.loads(capsys.readouterr().out)
     notes = read_notes(csv)
     for doc in (out, notes):
-        assert doc["thickened_walls"]["hull.wall"] == [0.04, pytest.approx(0.16)]
-        assert doc["hull_wall"] == pytest.approx(0.16)
+        assert doc["thickened_walls"]["hull.wall"] == [0.04, pytest.approx(0.08)]
+        assert doc["hull_wall"] == pytest.approx(0.08) and "hull.wall" in doc["two_sided_walls"]
         assert doc["GM"] == pytest.approx(thick, rel=1e-12)
     assert notes["scene"] == "ballast_ship_case2_H0.5" and notes["dx"] == 0.04
     series = read_series(csv)

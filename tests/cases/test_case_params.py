@@ -121,10 +121,19 @@ def test_analyses_take_the_spec_or_its_overrides():
 
 def test_resolve_walls_returns_a_changed_copy():
     spec = ShipSpec.load()
-    thick, changed = resolve_walls(spec, 0.01, 0.013)
+    # dx = 0.01 m: the 0.04 m hull walls hold 4 layers (one-sided), the 0.02 m bulkheads 2 (two-sided)
+    same, changed, sided = resolve_walls(spec, 0.01, 0.013)
+    assert changed == {} and same == spec
+    assert sided == {"hull.wall": False, "ballast.bulkhead_thickness": True}
+    # dx = 0.02 m: the bulkheads would be one layer: thickened to the two-sided least, 2 layers
+    thick, changed, sided = resolve_walls(spec, 0.02, 0.026)
     assert changed == {"ballast.bulkhead_thickness": (0.02, pytest.approx(0.04))}
     assert thick.ballast.bulkhead_thickness == pytest.approx(0.04) and thick.hull.wall == 0.04
+    assert all(sided.values())
     assert spec.ballast.bulkhead_thickness == 0.02  # the given spec is left as it was
+    # without the two-sided treatment every wall between two waters takes 4 layers
+    one, changed, sided = resolve_walls(spec, 0.01, 0.013, two_sided=False)
+    assert changed == {"ballast.bulkhead_thickness": (0.02, pytest.approx(0.04))} and not any(sided.values())
     scene = ws.scenes.ballast_ship(case=1, H=0.5, dx=0.05, thicken_walls=True)
-    assert scene.params.thickened_walls["hull.wall"] == (0.04, pytest.approx(0.2))
-    assert scene.params.ship.hull.wall == pytest.approx(0.2)
+    assert scene.params.thickened_walls["hull.wall"] == (0.04, pytest.approx(0.1))
+    assert scene.params.ship.hull.wall == pytest.approx(0.1)

@@ -67,8 +67,10 @@ def test_nested_boxes_are_found_and_named():
     assert row["mass.open"] == 0.0 and row["compartment_changes"] == 0.0
 
 
+# The ship tests below pin the coarse one-sided ship (walls thickened to 4 layers) whose tank masses
+# and roll they state; the default two-sided ship is checked in tests/sim/test_batch_bodies.py.
 def test_ballast_ship_tanks_are_named_left_to_right_and_the_void_last():
-    scene = ws.scenes.ballast_ship(case=3, H=0.625, dx=0.04, thicken_walls=True)
+    scene = ws.scenes.ballast_ship(case=3, H=0.625, dx=0.04, thicken_walls=True, two_sided_walls=False)
     lay = find_compartments(scene)
     assert lay.names == ["open"] + [f"hull.cavity{k}" for k in range(5)]
     tanks, void = lay.centroid[1:5], lay.centroid[5]
@@ -125,7 +127,7 @@ def test_parked_particles_are_ignored():
 
 
 def test_ship_compartments_turn_with_the_hull_and_a_crossing_names_it():
-    scene = ws.scenes.ballast_ship(case=3, H=0.625, dx=0.04, thicken_walls=True)
+    scene = ws.scenes.ballast_ship(case=3, H=0.625, dx=0.04, thicken_walls=True, two_sided_walls=False)
     # counting: turning the whole flume about G throws its far ends out of the domain
     solver, state, health = checked_solver(scene, mode="count")
     row0 = {"t": 0.0, "steps": 0.0}
@@ -180,7 +182,8 @@ def test_ballast_ship_keeps_its_ballast_exactly(heel):
     # case 3, G high: started heeled by 20 deg the hull rolls on, by 4 deg in 0.6 s (more water under
     # the keel at this heel)
     params = {"tank": {"water_depth": 0.7}} if heel else None
-    scene = ws.scenes.ballast_ship(case=3, H=0.625, dx=0.04, thicken_walls=True, heel=math.radians(heel), params=params)
+    scene = ws.scenes.ballast_ship(case=3, H=0.625, dx=0.04, thicken_walls=True, two_sided_walls=False,
+                                   heel=math.radians(heel), params=params)
     res = ws.run(scene, t_end=0.6 if heel else 0.2, output_dt=0.1)
     s = res.series
     assert res.stats["health"]["failures"] == {}

@@ -58,6 +58,7 @@ def _scene_kwargs(a) -> dict:
     kw["flap"] = not a.no_flap
     kw["thicken_walls"] = a.thicken_walls
     kw["flume"] = a.flume
+    kw["two_sided_walls"] = not a.one_sided_walls
     return kw
 
 
@@ -67,6 +68,9 @@ def _ship_args(p):
     g.add_argument("--heel-deg", type=float, default=0.0,
                    help="initial heel of the hull about G in degrees, CCW positive like the roll series (default 0)")
     g.add_argument("--no-flap", action="store_true", help="calm water: the flap stays a fixed wall")
+    g.add_argument("--one-sided-walls", action="store_true", help=(
+        "build every wall between two waters one-sided, thickened to 4 layers at h = 1.3 dx (the ship of warpsph "
+        "before 2026-12-19; default: thin walls two-sided, docs/walls.md)"))
     g.add_argument("--flume", choices=sorted(FLUMES), default="reference", help=(
         "reference: 0.5 m of water, the paper's figure; deep: 1 m of water, every case clear of the floor at any "
         "heel, the hull held until 1 s, the flap from 1.5 s (assets/ballast_flume_deep.json; its study runs "
@@ -203,9 +207,10 @@ def cmd_ballast_hydrostatics(argv):
     prepare_outputs(a)
     prm, changed = ShipSpec.load(), {}
     if a.dx:
-        prm, changed = resolve_walls(prm, a.dx, 1.3 * a.dx)
+        prm, changed, sided = resolve_walls(prm, a.dx, 1.3 * a.dx)
         if not a.quiet:
-            print(f"dx = {a.dx} m: walls changed {changed}", file=sys.stderr)
+            print(f"dx = {a.dx} m: walls changed {changed}, two-sided {[k for k, v in sided.items() if v]}",
+                  file=sys.stderr)
     Hs = check_heights(_heights(a.Hs), prm)
     ang = np.radians(np.arange(0.0, 90.0 + 1e-9, a.heel_step))
     if not a.quiet:

@@ -122,6 +122,7 @@ def _analyse(scene, series: dict, t: np.ndarray, stats: dict, capsized_at, stopp
     grounded = np.flatnonzero(low < scene.dx)
     t_ground = float(t[grounded[0]]) if len(grounded) else None
     row = {"case": case, "H": float(H), "heel_deg": math.degrees(heel), "dx": scene.dx, "t_end": float(t[-1]),
+           "two_sided_walls": list(prm.two_sided_walls),
            "GM": h.GM, "inertia": inertia, "added_inertia": i_add, "lambda": lam, "lambda_added": lam_add,
            "moment0": float(series["hull.moment"][0]), "hydrostatic_moment0": prm.hydrostatic_moment0,
            "linear_moment0": -h.mass * g * h.GM * math.sin(heel),

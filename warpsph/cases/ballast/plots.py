@@ -163,7 +163,8 @@ def plot_heel_check(rows: list[dict], series_dir: str, path, *, title: str = "")
         c = colors[k % len(colors)]
         ax.semilogy(t, np.degrees(np.abs(roll)) + 1e-4, color=c, lw=1.2, label=f"SPH, heel {r['heel_deg']:g} deg")
         if r["heel_deg"]:
-            p, _ = resolve_walls(reference_params(), r["dx"], 1.3 * r["dx"])
+            # rows written before the two-sided walls came (no "two_sided_walls") were built one-sided
+            p, _, _ = resolve_walls(reference_params(), r["dx"], 1.3 * r["dx"], two_sided="two_sided_walls" in r)
             h0 = math.radians(r["heel_deg"])
             ax.semilogy(t, np.degrees(np.abs(free_roll(r["case"], r["H"], h0, t, r["inertia"], params=p))),
                         color=c, ls=":", lw=1.0)

@@ -28,6 +28,7 @@ from ...features.moving_walls.spec import prescribed_rotation
 from ...scene import Scene, SceneBuilder, geometry
 from ..params import CaseParams
 from .analysis import Hydrostatics, hydrostatics, righting_lever
+from ...scene.geometry import two_sided_thickness
 from .ship import (FlapSpec, ShipMass, ShipSpec, TankSpec, ballast_tanks, check_cog_height, resolve_walls,
                    separating_layers, ship_mass, ship_spec, smallest_dx_for_hull_walls)
 
@@ -49,6 +50,9 @@ class BallastShipParams(CaseParams):
     thickened_walls: dict[str, tuple[float, float]]
     """{"section.name": (given, used)} of the walls thickened for the resolution (m): the bulkheads
     whenever dx cannot hold them, the hull's walls only when asked (``thicken_walls=True``)."""
+    two_sided_walls: tuple[str, ...]
+    """The walls ("hull.wall", "ballast.bulkhead_thickness") built with the two-sided treatment
+    (docs/walls.md): those thinner than a one-sided wall between two waters needs at this dx."""
     masses: ShipMass
     """Hull, ballast water and total mass (kg/m), upright draft (m)."""
     hydrostatics: Hydrostatics
@@ -72,7 +76,7 @@ class BallastShipParams(CaseParams):
         walls thickened for the resolution, the thicknesses used (m) and the hydrostatics they give."""
         h = self.hydrostatics
         return {"thickened_walls": {k: [float(a), float(b)] for k, (a, b) in self.thickened_walls.items()},
-                "hull_wall": self.ship.hull.wall, "bulkhead_thickness": self.ship.ballast.bulkhead_thickness,
+                "two_sided_walls": list(self.two_sided_walls), "hull_wall": self.ship.hull.wall, "bulkhead_thickness": self.ship.ballast.bulkhead_thickness,
                 "draft": h.draft, "KG": h.KG, "GM": h.GM, "GM_solid": h.GM_solid}
 
 
@@ -226,7 +230,7 @@ def _heeled_sea(b: SceneBuilder, p: ShipSpec, cog, heel: float, H: float, flap_m
 def ballast_ship(case: int = 1, H: float = 0.5, dx: float | None = None, *, heel: float = 0.0, flap: bool = True,
                  wall_pressure_floor: float | None = 0.0, params: ShipSpec | dict | None = None,
                  c0: float | None = None, thicken_walls: bool = False,
-                 probes=(2.0, 2.5, 3.0), flume: str = "reference", **physics) -> Scene:
+                 probes=(2.0, 2.5, 3.0), flume: str = "reference", two_sided_walls: bool = True, **physics) -> Scene:
     """The paper's 2D ship in the flap wave tank, ``case`` 1, 2 or 3, G ``H`` m above the keel.
 
     ``dx`` (m, default the reference 0.01), ``c0`` (m/s, default the reference's), ``params``:
@@ -237,14 +241,19 @@ def ballast_ship(case: int = 1, H: float = 0.5, dx: float | None = None, *, heel
     roll through 90 deg clear of the floor; the hull held until ``hull.release_time``, the flap
     started at ``flap.start_time``: ``assets/ballast_flume_deep.json``), ``params`` on top of it.
 
-    Walls wet on both sides need :func:`warpsph.cases.ballast.ship.separating_layers` particle
-    layers (4 at h = 1.3 dx). A ``dx`` too coarse for the hull's walls (``hull.wall``, 0.04 m: dx
-    above 0.01 m) is refused with a ValueError naming the largest dx that holds them, because
-    thicker walls make another ship (at dx = 0.04 m the walls become 0.16 m and GM of case 2 at
-    H = 0.5 m -0.064 m instead of -0.157 m); ``thicken_walls=True`` builds that other ship, and
-    every report carries it (``scene.params.thickened_walls``, :meth:`BallastShipParams.report`).
-    Bulkheads too thin for ``dx`` are always thickened (the reference's 0.02 m become 0.04 m at
-    dx = 0.01 m) and listed in ``thickened_walls``.
+    Walls wet on both sides (the hull's, the bulkheads) thinner than a one-sided wall between two
+    waters needs (:func:`warpsph.cases.ballast.ship.separating_layers`, 4 layers at h = 1.3 dx) are
+    built two-sided, each side's wall state from its own water (docs/walls.md), which holds them
+    down to 2 layers at h = 1.3 dx (:func:`warpsph.cases.ballast.ship.resolve_walls`). A ``dx`` too
+    coarse even for that for the hull's walls (``hull.wall``, 0.04 m: dx above 0.0216 m) is refused
+    with a ValueError naming the largest dx that holds them, because thicker walls make another
+    ship; ``thicken_walls=True`` builds that other ship, and every report carries it
+    (``scene.params.thickened_walls``, :meth:`BallastShipParams.report`). Bulkheads too thin for
+    ``dx`` are always thickened (the reference's 0.02 m become 0.04 m at dx = 0.02 m; at dx =
+    0.01 m they stand, two-sided) and listed in ``thickened_walls``. With ``boundary="dynamic"``
+    (no two-sided treatment) or ``two_sided_walls=False`` (CLI ``--one-sided-walls``: the ship as
+    warpsph built it before 2026-12-19, for reproducing earlier results) every such wall needs the
+    one-sided layers.
 
     ``heel`` (rad, CCW positive like the series ``roll``, abs(heel) < pi/2): the hull starts
     rotated by ``heel`` about G, at rest, G at the height where it displaces its mass (Archimedes at
@@ -281,9 +290,13 @@ def ballast_ship(case: int = 1, H: float = 0.5, dx: float | None = None, *, heel
     ballast_tanks(case, p)  # a wrong case is named before any question of resolution
     b, dx = _builder(dx, p, c0, dict(physics, wall_pressure_floor=wall_pressure_floor))
     drawn = p
-    p, thickened = resolve_walls(p, b.dx, b.h)
+    if not isinstance(two_sided_walls, bool):
+        raise ValueError(f"two_sided_walls={two_sided_walls!r} must be True (thin walls between two waters two-sided) "
+                         "or False (every such wall one-sided, thickened to separate the waters)")
+    two_ok = two_sided_walls and b.physics.boundary == "adami"
+    p, thickened, sided = resolve_walls(p, b.dx, b.h, two_sided=two_ok)
     if "hull.wall" in thickened and not thicken_walls:
-        raise ValueError(_thin_hull_message(case, H, drawn, p, b))
+        raise ValueError(_thin_hull_message(case, H, drawn, p, b, two_ok))
     hull, tank = p.hull, p.tank
     tanks = ballast_tanks(case, p)
     masses = ship_mass(case, p, b.rho0)
@@ -309,23 +322,26 @@ def ballast_ship(case: int = 1, H: float = 0.5, dx: float | None = None, *, heel
                              "zone; move hull.centre_x")
         _heeled_sea(b, p, cog, heel, H, flap)
     lines = [_rect(xc - half, xc + half, keel, keel + hull.depth)]
-    thick, sides = [hull.wall], ["left"]
+    thick, sides, two_sided = [hull.wall], ["left"], [sided["hull.wall"]]
     if tanks.top is not None:
+        # the tank top has ballast below and the dry void above: one-sided
         x0, x1, y1, _ = tanks.top
         lines.append([(xc + x0, keel + y1), (xc + x1, keel + y1)])
         thick.append(p.ballast.tank_top_thickness)
         sides.append("left")
+        two_sided.append(False)
     for (x0, x1, y0, y1) in tanks.bulkheads:
         lines.append([(xc + x0, keel + y0), (xc + x0, keel + y1)])
         thick.append(x1 - x0)
         sides.append("right")
+        two_sided.append(sided["ballast.bulkhead_thickness"])
     if heel != 0.0:
         # the polylines are given upright about the upright G; the body places them at the heel about G
         shift = np.array([0.0, cog[1] - (keel + H)])
         lines = [(np.asarray(line, float) + shift).tolist() for line in lines]
     b.add_rigid_body(name="hull", polylines=lines, thickness=thick, side=sides, mass=hull.mass,
                      inertia=hull.inertia, cog=cog, dofs=("x", "y", "roll"), roll=float(heel), primary=True,
-                     release_time=hull.release_time)
+                     release_time=hull.release_time, two_sided=two_sided if any(two_sided) else False)
     ballast_laid = 0.0
     for inside in tanks.tanks:
         x0, x1, y0, y1 = inside
@@ -342,23 +358,27 @@ def ballast_ship(case: int = 1, H: float = 0.5, dx: float | None = None, *, heel
     b.name = f"ballast_ship_case{case}_H{H:g}" + (f"_heel{math.degrees(heel):.3g}deg" if heel else "")
     params = BallastShipParams(
         case=case, H=float(H), heel=float(heel), flap=bool(flap and p.flap.amplitude_deg != 0), ship=p,
-        thickened_walls=thickened, masses=masses, hydrostatics=hydrostatics(case, H, params=p, rho0=b.rho0),
+        thickened_walls=thickened, two_sided_walls=tuple(k for k, v in sided.items() if v and
+                                                         (k == "hull.wall" or tanks.bulkheads)), masses=masses, hydrostatics=hydrostatics(case, H, params=p, rho0=b.rho0),
         keel=keel, cog0=(float(cog[0]), float(cog[1])), ballast_laid=ballast_laid,
         hydrostatic_moment0=-gz * masses.total * b.g * math.copysign(1.0, heel) if heel else 0.0,
         probes=tuple(float(x) for x in probes), wall_pressure_floor=wall_pressure_floor)
     return b.build().replace(params=params)
 
 
-def _thin_hull_message(case: int, H: float, drawn: ShipSpec, built: ShipSpec, b: SceneBuilder) -> str:
+def _thin_hull_message(case: int, H: float, drawn: ShipSpec, built: ShipSpec, b: SceneBuilder,
+                       two_sided: bool) -> str:
     """Why a dx that cannot hold the hull's walls is refused, and the two ways out."""
     ratio = b.h / b.dx
-    layers = separating_layers(b.dx, b.h)
+    layers = round(two_sided_thickness(b.dx, b.h) / b.dx) if two_sided else separating_layers(b.dx, b.h)
+    how = "two-sided (docs/walls.md)" if two_sided else "one-sided (boundary='dynamic')"
     gm_drawn = hydrostatics(case, H, params=drawn, rho0=b.rho0).GM
     gm_built = hydrostatics(case, H, params=built, rho0=b.rho0).GM
     return (f"dx={b.dx:g} m cannot hold the hull's walls: hull.wall = {drawn.hull.wall:g} m, wet on both sides, needs "
-            f"{layers} particle layers at h = {ratio:g} dx, so they would become {built.hull.wall:g} m thick, another "
+            f"{layers} particle layers {how} at h = {ratio:g} dx, so they would become {built.hull.wall:g} m thick, another "
             f"ship (case {case}, H = {H:g} m: GM {gm_built:.3f} m instead of {gm_drawn:.3f} m); use "
-            f"dx <= {smallest_dx_for_hull_walls(drawn, ratio):g} m, or pass thicken_walls=True (CLI --thicken-walls) "
+            f"dx <= {smallest_dx_for_hull_walls(drawn, ratio, two_sided=two_sided):.4g} m, or pass thicken_walls=True "
+            "(CLI --thicken-walls) "
             f"to run the ship with {built.hull.wall:g} m walls")
 
 

@@ -16,6 +16,7 @@ import pathlib
 from dataclasses import dataclass, field
 
 from ...references import asset_path
+from ...scene.geometry import TWO_SIDED_MARGIN, two_sided_thickness
 from ..params import CaseParams
 
 CASES = (1, 2, 3)
@@ -326,31 +327,53 @@ def separating_layers(dx: float, h: float) -> int:
     return n
 
 
-def resolve_walls(p: ShipSpec, dx: float, h: float) -> tuple[ShipSpec, dict[str, tuple[float, float]]]:
-    """Walls wet on both sides (hull walls round the tanks, bulkheads) thick enough to separate the waters.
+def two_sided_holds(thickness: float, dx: float, h: float) -> bool:
+    """Whether a wall ``thickness`` (m) thick separates two waters under the two-sided treatment
+    (``add_walls(..., two_sided=True)``): its first rows of water, thickness + dx apart, stay out
+    of each other's kernel reach (:func:`warpsph.scene.geometry.two_sided_thickness`)."""
+    return thickness + dx >= 2.0 * h + TWO_SIDED_MARGIN * dx - 1e-9
 
-    A wall particle draws its pressure from the fluid within 2h of it. In a thin wall it would also
-    draw from the water on the other side, mixing the sea pressure into the ballast tank's floor, or
-    the deep side of one tank into the shallow side of the next when the ship heels. Such walls get
-    :func:`separating_layers` layers: 4 at h = 1.3 dx, i.e. 0.04 m at dx = 0.01 m (the hull's 0.04 m
-    walls are kept; the reference's 0.02 m bulkheads become 0.04 m). Returns (a changed copy of
-    ``p``, {"section.name": (given, used)} of the walls changed, m).
+
+def resolve_walls(p: ShipSpec, dx: float, h: float, *, two_sided: bool = True
+                  ) -> tuple[ShipSpec, dict[str, tuple[float, float]], dict[str, bool]]:
+    """The walls wet on both sides (hull walls between the sea and the tanks, bulkheads) as ``dx``
+    and ``h`` can hold them, and which of them take the two-sided treatment.
+
+    A wall particle draws its pressure from the fluid within 2h of it. A one-sided wall between two
+    waters needs :func:`separating_layers` layers (4 at h = 1.3 dx) so that no particle draws on
+    both; thinner walls are made two-sided (each side's state from its own water, docs/walls.md),
+    which needs only the two waters' first rows out of each other's reach (2 layers at h = 1.3 dx:
+    :func:`two_sided_holds`); a wall thinner still is thickened to
+    :func:`warpsph.scene.geometry.two_sided_thickness`. ``two_sided=False`` (or a scheme without
+    the treatment, ``boundary="dynamic"``): the one-sided rule alone, every thinner wall thickened
+    to :func:`separating_layers` layers. At h = 1.3 dx: dx = 0.01 m keeps every wall of the
+    reference (the bulkheads two-sided), dx = 0.02 m keeps the hull's 0.04 m walls (two-sided) and
+    thickens the 0.02 m bulkheads to 0.04 m. Returns (a changed copy of ``p``,
+    {"section.name": (given, used)} of the walls thickened (m), {"section.name": two-sided}).
     """
-    least = separating_layers(dx, h) * dx
+    one_sided = separating_layers(dx, h) * dx
+    least = two_sided_thickness(dx, h) if two_sided else one_sided
     hull, ballast = p.hull, p.ballast
-    changed = {}
-    if hull.wall < least - 1e-12:
-        changed["hull.wall"] = (hull.wall, least)
-        hull = dataclasses.replace(hull, wall=least)
-    if ballast.bulkhead_thickness < least - 1e-12:
-        changed["ballast.bulkhead_thickness"] = (ballast.bulkhead_thickness, least)
-        ballast = dataclasses.replace(ballast, bulkhead_thickness=least)
-    return dataclasses.replace(p, hull=hull, ballast=ballast), changed
+    changed, sided = {}, {}
+    for key, value in (("hull.wall", hull.wall), ("ballast.bulkhead_thickness", ballast.bulkhead_thickness)):
+        used = value
+        if value < one_sided - 1e-12 and not (two_sided and two_sided_holds(value, dx, h)):
+            used = least
+            changed[key] = (value, used)
+        sided[key] = bool(two_sided and used < one_sided - 1e-12)
+    if "hull.wall" in changed:
+        hull = dataclasses.replace(hull, wall=changed["hull.wall"][1])
+    if "ballast.bulkhead_thickness" in changed:
+        ballast = dataclasses.replace(ballast, bulkhead_thickness=changed["ballast.bulkhead_thickness"][1])
+    return dataclasses.replace(p, hull=hull, ballast=ballast), changed, sided
 
 
-def smallest_dx_for_hull_walls(p: ShipSpec, h_factor: float) -> float:
-    """The largest dx (m) at which the hull's walls keep their thickness ``hull.wall``: they must
-    hold :func:`separating_layers` layers, a number that depends on h / dx only."""
+def smallest_dx_for_hull_walls(p: ShipSpec, h_factor: float, *, two_sided: bool = True) -> float:
+    """The largest dx (m) at which the hull's walls keep their thickness ``hull.wall`` (h = h_factor dx):
+    under the two-sided treatment wall + dx >= 2h + a margin; one-sided, :func:`separating_layers`
+    layers (a number that depends on h / dx only)."""
+    if two_sided:
+        return p.hull.wall / (2.0 * h_factor + TWO_SIDED_MARGIN - 1.0)
     return p.hull.wall / separating_layers(1.0, h_factor)
 
 
