@@ -9,23 +9,18 @@ largest departure of each face's wall pressure from rho g (d - y) of its own sid
 load against 0.5 rho g (d1^2 - d2^2) (and the load on the floor and lid particles at its foot), the
 closest approach of the two waters (against 2h), and the time of a step (best of 3 blocks of 500).
 
-``ship``:
+``ship``: the ballast ship of case 3 at dx = 0.02 m, built three ways and held heeled in calm water
+(the hull held by ``release_time``, so that every tank keeps a level surface across its tilted floor
+and each bulkhead has more water on one side than the other):
 
-Today ``ws.scenes.ballast_ship`` refuses dx = 0.02 m unless ``thicken_walls=True``, which makes the
-hull's walls 0.08 m (4 layers, ``separating_layers``) and the bulkheads 0.08 m: another ship. The
-two-sided wall treatment (docs/walls.md) holds a wall of 2 layers at h = 1.3 dx. This script builds
-the ship three ways and holds it heeled in calm water (the hull held by ``release_time``, so that
-every tank keeps a level surface across its tilted floor and each bulkhead has more water on one side
-than the other):
-
-- ``two_sided``: hull walls 0.04 m and bulkheads at the least two-sided thickness (0.04 m at
-  dx = 0.02; the drawn 0.02 m would be one layer), the hull plates and the bulkheads thinner than
-  ``separating_layers`` (all of them at dx = 0.02; the bulkheads only at dx = 0.01)
-  ``two_sided=True``, the tanks' top plate (wet below only) one-sided. This emulates the change proposed for
-  ``warpsph.cases.ballast`` (``resolve_walls`` and ``ballast_ship``, which this script does not edit:
-  it swaps ``resolve_walls`` and marks the body's polylines for the duration of the build);
-- ``plain``: the same geometry with the one-sided (plain Adami) treatment, which the package refuses;
-- ``thickened``: what the package builds today at dx = 0.02 (``thicken_walls=True``).
+- ``two_sided``: what ``ws.scenes.ballast_ship`` builds (since 2026-12-19): hull walls 0.04 m and
+  bulkheads at the least two-sided thickness (0.04 m at dx = 0.02; the drawn 0.02 m would be one
+  layer), the walls thinner than ``separating_layers`` two-sided, the tanks' top plate (wet below
+  only) one-sided;
+- ``plain``: the same geometry with the one-sided (plain Adami) treatment, which the package refuses
+  (this script builds it by swapping ``resolve_walls`` for the duration of the build);
+- ``thickened``: the ship the package built before (``thicken_walls=True, two_sided_walls=False``:
+  hull walls and bulkheads 0.08 m, ``separating_layers``).
 
 Each run reports, at t = 0 (the hydrostatic start, before the water moves: the wall treatment alone
 sets the loads) and averaged over the last ``--window`` s, the fluid's moment on the hull about G
@@ -54,7 +49,6 @@ from __future__ import annotations
 
 import argparse
 import contextlib
-import dataclasses
 import datetime
 import json
 import math
@@ -70,8 +64,8 @@ sys.path.insert(0, str(ROOT))
 
 import warpsph as ws  # noqa: E402
 from warpsph.cases.ballast import scene as ballast_scene  # noqa: E402
-from warpsph.cases.ballast.ship import ballast_tanks, separating_layers  # noqa: E402
-from warpsph.scene import SceneBuilder, geometry  # noqa: E402
+from warpsph.cases.ballast.ship import ballast_tanks  # noqa: E402
+from warpsph.scene import geometry  # noqa: E402
 
 OUT = ROOT / "docs" / "results" / "two_sided_walls_2026-12-19"
 PARAMS = {"tank": {"length": 6.0, "damping_length": 1.0}, "hull": {"centre_x": 3.0}}
@@ -79,51 +73,32 @@ PARAMS = {"tank": {"length": 6.0, "damping_length": 1.0}, "hull": {"centre_x": 3
 away from the hull); the ship itself is the reference."""
 
 
-def keep_hull_walls(p, dx, h):
-    """``resolve_walls`` as proposed with two-sided walls: nothing is thickened that the two-sided
-    treatment holds; a wall thinner than ``geometry.two_sided_thickness`` (the drawn 0.02 m bulkheads
-    at dx = 0.02 m, one layer) is brought to it and listed."""
-    least = geometry.two_sided_thickness(dx, h)
-    hull, ballast = p.hull, p.ballast
-    changed = {}
-    if hull.wall < least - 1e-12:
-        changed["hull.wall"] = (hull.wall, least)
-        hull = dataclasses.replace(hull, wall=least)
-    if ballast.bulkhead_thickness < least - 1e-12:
-        changed["ballast.bulkhead_thickness"] = (ballast.bulkhead_thickness, least)
-        ballast = dataclasses.replace(ballast, bulkhead_thickness=least)
-    return dataclasses.replace(p, hull=hull, ballast=ballast), changed
-
-
 @contextlib.contextmanager
-def proposed_ship(two_sided: bool):
-    """``ballast_ship`` with the hull's walls kept (and, with ``two_sided``, the hull plates and the
-    bulkheads marked wet on both sides), for the duration of the block."""
-    resolve, add_body = ballast_scene.resolve_walls, SceneBuilder.add_rigid_body
+def plain_thin_walls():
+    """``ballast_ship`` with the walls the two-sided treatment keeps, built plain (one-sided) for the
+    duration of the block: the comparison the package itself refuses to build."""
+    resolve = ballast_scene.resolve_walls
 
-    def add_rigid_body(self, **kw):
-        # ballast_ship's order: the hull, the tanks' top plate (wet below only), then the bulkheads;
-        # a wall is two-sided where the one-sided treatment cannot separate its waters
-        thick = kw["thickness"]
-        one_sided = separating_layers(self.dx, self.h) * self.dx
-        kw["two_sided"] = [two_sided and k != 1 and t < one_sided - 1e-12 for k, t in enumerate(thick)]
-        return add_body(self, **kw)
+    def keep_walls_plain(p, dx, h, *, two_sided=True):
+        built, changed, sided = resolve(p, dx, h, two_sided=True)
+        return built, changed, {k: False for k in sided}
 
-    ballast_scene.resolve_walls = keep_hull_walls
-    SceneBuilder.add_rigid_body = add_rigid_body
+    ballast_scene.resolve_walls = keep_walls_plain
     try:
         yield
     finally:
-        ballast_scene.resolve_walls, SceneBuilder.add_rigid_body = resolve, add_body
+        ballast_scene.resolve_walls = resolve
 
 
 def build(variant: str, dx: float, heel: float, t_end: float):
     params = dict(PARAMS, hull=dict(PARAMS["hull"], release_time=10.0 * t_end))
     kw = dict(heel=heel, flap=False, params=params)
     if variant == "thickened":
-        return ballast_scene.ballast_ship(3, 0.5, dx, thicken_walls=True, **kw)
-    with proposed_ship(variant == "two_sided"):
-        return ballast_scene.ballast_ship(3, 0.5, dx, **kw)
+        return ballast_scene.ballast_ship(3, 0.5, dx, thicken_walls=True, two_sided_walls=False, **kw)
+    if variant == "plain":
+        with plain_thin_walls():
+            return ballast_scene.ballast_ship(3, 0.5, dx, **kw)
+    return ballast_scene.ballast_ship(3, 0.5, dx, **kw)
 
 
 def tank_balance(scene, res) -> list[dict]:
