@@ -1,7 +1,7 @@
 """How fast an upright-unstable ballast ship leaves a small heel, against the coupled hull-tank model.
 
 Case --case at H = --H in calm water (the flap fixed), in a short deep flume (1 m of water, so that
-the hull never reaches the floor), started heeled by each of --heels degrees and held there for
+the hull never reaches the floor; --flume reference: the reference flume's 0.5 m), started heeled by each of --heels degrees and held there for
 --hold s while the water settles (the seam of the heeled lattices), then released for --free s.
 For each heel: the growth rate of abs(roll) after the release (least-squares slope of ln abs(roll)
 from the release until abs(roll) reaches 4 times the start or the run ends), against the rates
@@ -54,6 +54,10 @@ def main(argv=None):
     p.add_argument("--H", type=float, default=0.5)
     p.add_argument("--heels", default="0.25,0.5,1,2", help="initial heels in degrees")
     p.add_argument("--hold", type=float, default=1.0, help="time held at the heel before the release (s)")
+    p.add_argument("--one-sided-walls", action="store_true",
+                   help="the ship as built before two-sided walls (hull walls 0.08 m at dx 0.02 m)")
+    p.add_argument("--flume", default="deep", choices=["deep", "reference"],
+                   help="deep (1 m of water, default) or reference (0.5 m: 0.18 m under the keel of case 2)")
     p.add_argument("--free", type=float, default=3.0, help="time after the release (s)")
     p.add_argument("--damping", type=float, default=70.7, help="roll damping for the model (N m s/m, docs/validation/ballast.md)")
     p.add_argument("--out", required=True)
@@ -71,8 +75,8 @@ def main(argv=None):
             rows = json.load(f)["rows"]
     for deg in (float(v) for v in a.heels.split(",")):
         heel = math.radians(deg)
-        scene = ws.scenes.ballast_ship(a.case, a.H, dx=a.dx, heel=heel, flap=False, flume="deep", params=params,
-                                       thicken_walls=True)
+        scene = ws.scenes.ballast_ship(a.case, a.H, dx=a.dx, heel=heel, flap=False, flume=a.flume, params=params,
+                                       thicken_walls=True, two_sided_walls=not a.one_sided_walls)
         ship = scene.params.ship
         t0 = time.perf_counter()
         stopped = ""
@@ -104,7 +108,8 @@ def main(argv=None):
         with open(path, "w") as f:
             json.dump({"command": "python " + " ".join([sys.argv[0]] + (argv or sys.argv[1:])),
                        "device": res.stats.get("device"), "date": datetime.date.today().isoformat(),
-                       "case": a.case, "H": a.H, "dx": a.dx, "params": params, "rows": rows}, f, indent=1)
+                       "case": a.case, "H": a.H, "dx": a.dx, "flume": a.flume, "params": params, "rows": rows}, f,
+                      indent=1)
 
 
 if __name__ == "__main__":
