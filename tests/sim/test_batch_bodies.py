@@ -134,3 +134,21 @@ def test_batched_ballast_sweep_gives_the_solo_rows(tmp_path):
     assert header[1].startswith("# scene:") and (tmp_path / "case2_H0.4.json").exists()
     with pytest.raises(ValueError, match="batch=2 with executor"):
         ws.sweeps.ballast([1, 2], [0.4], batch=2, executor=2, **kw)
+
+
+def test_batched_ballast_sweep_counts_or_keeps_the_series_of_failed_members(tmp_path):
+    # a compression bound no run can meet (1e-7 of rho0): under health="count" every member runs to the
+    # end with its failures in the table; under "stop" every member fails, and each one's series up to the
+    # stop is still written
+    kw = dict(dx=0.04, t_end=0.05, output_dt=0.025, dt=4e-4, scene_kwargs=dict(thicken_walls=True), progress=False,
+              max_density_error=1e-7)
+    counted = ws.sweeps.ballast([1, 2], [0.4], batch=2, health="count", **kw)
+    assert counted.failures == [] and len(counted.runs) == 2
+    for r in counted.runs:
+        assert r.row["t_end"] == pytest.approx(0.05)
+        assert r.row["health_failures"].startswith("density:") and int(r.row["health_failures"].split(":")[1]) >= 1
+    stopped = ws.sweeps.ballast([1, 2], [0.4], batch=2, series_dir=str(tmp_path), **kw)
+    assert stopped.runs == [] and sorted((f.task["case"], f.task["H"]) for f in stopped.failures) == [(1, 0.4), (2, 0.4)]
+    for c in (1, 2):
+        lines = [ln for ln in (tmp_path / f"case{c}_H0.4.csv").read_text().splitlines() if not ln.startswith("#")]
+        assert lines[0].startswith("t,") and len(lines) >= 2  # the header and the rows up to the stop

@@ -15,7 +15,9 @@ they differ from it by the effect of a slightly smaller dt (tests/sim/test_batch
 
 A failed health check stops the batch (``health="stop"``, the default): the members whose own
 particles failed are listed as failures of the sweep, and the others run again as a batch without
-them, from the start, so that each finished member is a whole run.
+them, from the start, so that each finished member is a whole run; a failed member's series up to
+the stop are written to ``series_dir`` all the same. Under ``health="count"`` (``--health count``)
+every member runs to the end and counts its own failures (the table's ``health_failures``).
 """
 
 from __future__ import annotations
@@ -115,6 +117,9 @@ def run_batched_ships(pairs, dx: float | None = None, device: str = "cpu", *, t_
                 raise
             for k in failed:
                 c, h = todo[k]
+                if series_dir and getattr(err, "results", None):
+                    # its series up to the stop, as a solo run that stops keeps its CSV
+                    _write_series(os.path.join(series_dir, f"case{c}_H{h:g}.csv"), err.results[k].series, scenes[k])
                 failures.append(Failure(task={"case": c, "H": h, "dx": dx, "batch": len(todo)},
                                         error=f"SimulationError: {err}", attempts=1))
             # the others again, from the start, without the failed ones

@@ -71,6 +71,9 @@ def _ship_args(p):
     g.add_argument("--one-sided-walls", action="store_true", help=(
         "build every wall between two waters one-sided, thickened to 4 layers at h = 1.3 dx (the ship of warpsph "
         "before 2026-12-19; default: thin walls two-sided, docs/walls.md)"))
+    g.add_argument("--health", choices=["stop", "count", "off"], default="stop", help=(
+        "health checks: stop a run at the first failure (default; a batch then reruns its other ships), count the "
+        "failures per run and go on (they appear in the table's health_failures), or off"))
     g.add_argument("--flume", choices=sorted(FLUMES), default="reference", help=(
         "reference: 0.5 m of water, the paper's figure; deep: 1 m of water, every case clear of the floor at any "
         "heel, the hull held until 1 s, the flap from 1.5 s (assets/ballast_flume_deep.json; its study runs "
@@ -96,6 +99,7 @@ def cmd_ballast(argv):
     check_heights([a.H])
     scene = ballast_ship(case=a.case, H=a.H, dx=a.dx, **_scene_kwargs(a))
     kw = run_kwargs(a)
+    kw["health"] = a.health
     if kw.get("output_dt") is None:
         kw["output_dt"] = OUTPUT_DT
     res = run(scene, t_end=a.t_end, **kw)
@@ -163,11 +167,13 @@ def cmd_ballast_sweep(argv):
         sweep = study.ballast(cases, Hs, dx=a.dx, device=a.device, t_end=a.t_end, output_dt=a.output_dt or OUTPUT_DT,
                               csv=table, series_dir=os.path.join(a.out, "runs"), scene_kwargs=scene_kwargs,
                               snapshots=snaps, executor=executor, echo=echo, time_budget=a.time_budget, cfl=a.cfl,
-                              progress=not a.quiet, batch=a.batch if a.batch > 1 else 0, **usd)
+                              progress=not a.quiet, batch=a.batch if a.batch > 1 else 0, health=a.health, **usd)
     finally:
         if executor:
             executor.close()
-    figures = [sweep.plot_roll(os.path.join(a.out, "ballast_fig10.png"), title=f"dx = {a.dx} m, {a.device}")]
+    figures = []
+    if sweep.runs:  # (every run failed: the table and the failures below are all there is)
+        figures.append(sweep.plot_roll(os.path.join(a.out, "ballast_fig10.png"), title=f"dx = {a.dx} m, {a.device}"))
     if all(any(r.case == c and r.H == max(Hs) for r in sweep.runs) for c in (2, 3)):
         figures.append(sweep.plot_snapshots(os.path.join(a.out, "ballast_fig11.png"),
                                             runs=((2, max(Hs)), (3, max(Hs)))))

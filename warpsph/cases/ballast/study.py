@@ -32,7 +32,7 @@ from .plots import plot_flume, plot_heel_check, plot_righting_levers, plot_roll,
 from .scene import ballast_ship
 
 COLUMNS = ["case", "H", "max_roll_deg", "capsized_at", "final_roll_deg", "max_heave", "max_sway", "fluid_particles",
-           "wall_particles", "steps", "wall_seconds", "steps_per_second", "device", "dx", "t_end"]
+           "wall_particles", "steps", "wall_seconds", "steps_per_second", "device", "dx", "t_end", "health_failures"]
 
 
 @dataclass
@@ -66,7 +66,15 @@ class BallastRun:
                 "fluid_particles": s.get("fluid_particles"), "wall_particles": s.get("wall_particles"),
                 "steps": s.get("steps"), "wall_seconds": wall,
                 "steps_per_second": (s.get("steps", 0) / wall) if wall > 0 else float("nan"),
-                "device": s.get("device"), "dx": s.get("dx"), "t_end": float(self.times[-1])}
+                "device": s.get("device"), "dx": s.get("dx"), "t_end": float(self.times[-1]),
+                "health_failures": _failures(s)}
+
+
+def _failures(stats: dict) -> str:
+    """The run's health failures, ``check:outputs`` joined by spaces ("" when none): counted by
+    ``health="count"``; a stopped run does not reach the table, it is listed among the failures."""
+    failures = (stats.get("health") or {}).get("failures") or {}
+    return " ".join(f"{k}:{v}" for k, v in sorted(failures.items()))
 
 
 class _Snapshots:
@@ -284,10 +292,12 @@ def write_table(path, rows: list[dict]):
 
 def format_table(rows: list[dict]) -> str:
     """The table as Markdown: case x H, largest |roll| and capsize time."""
-    lines = ["| H (m) | case | largest abs(roll) (deg) | capsized at (s) | particles (fluid + wall) | steps | wall time (s) |",
-             "|---|---|---|---|---|---|---|"]
+    lines = ["| H (m) | case | largest abs(roll) (deg) | capsized at (s) | particles (fluid + wall) | steps | wall time (s) "
+             "| health failures (outputs) |",
+             "|---|---|---|---|---|---|---|---|"]
     for r in rows:
         cap = "-" if r["capsized_at"] is None else f"{r['capsized_at']:.2f}"
         lines.append(f"| {r['H']:g} | {r['case']} | {r['max_roll_deg']:.1f} | {cap} | "
-                     f"{r['fluid_particles']} + {r['wall_particles']} | {r['steps']} | {r['wall_seconds']:.1f} |")
+                     f"{r['fluid_particles']} + {r['wall_particles']} | {r['steps']} | {r['wall_seconds']:.1f} "
+                     f"| {r.get('health_failures') or '-'} |")
     return "\n".join(lines)
