@@ -75,12 +75,13 @@ def test_box_heave_natural_period_against_hydrostatics():
     # times rho pi (B/2)^2 (tabulated added masses of rectangles, side ratio 0.67), is 1.7 rho B T; 2D
     # heave added masses of boxes near omega^2 B / 2g = 0.7 lie below it (hypothesis from strip-theory
     # curves, not computed here), and a wrong stiffness or mass (a factor 1.5) leaves the band.
-    # Measured 2026-12-16 (CPU): T_n = 0.935 s (a33 = 1.17 rho B T), zeta = 0.14, equilibrium -19.7 mm.
+    # Measured 2026-12-16 (CPU): T_n = 0.935 s (a33 = 1.17 rho B T), zeta = 0.14, equilibrium -19.7 mm; over
+    # 1.8 s instead of 2 (2026-12-19): T_n = 0.937 s, equilibrium -19.8 mm.
     heave0 = 0.02
     scene = box_in_still_water(0.025, box="ren", heave0=heave0)
     p = scene.params
     assert p.heave_period_dry == pytest.approx(2 * math.pi * math.sqrt(30.0 / (1000 * 9.81 * 0.30)))
-    res = run(scene, t_end=2.0, output_dt=0.01, device="cpu", progress=False)
+    res = run(scene, t_end=1.8, output_dt=0.01, device="cpu", progress=False)
     t, y = res.times, res.series["heave"]
 
     def damped(t, c, a, gamma, omega, phase):

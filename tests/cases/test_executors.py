@@ -16,8 +16,10 @@ from warpsph.cases.sloshing.study import _run_job  # noqa: E402
 
 pytestmark = pytest.mark.slow  # every test here runs a case or a sweep
 
-# a coarse tank (192 fluid particles) and short runs: about 3 s each on one CPU core
-OMEGAS = [7.0, 8.5, 10.0]
+# a coarse tank (192 fluid particles) and short runs (about 2 s each on one CPU core): fast rolls,
+# whose 1.5 periods take 3,100 to 3,700 steps (7 to 10 rad/s took 4,500 to 5,900); these tests
+# compare tables and results, not physics
+OMEGAS = [14.0, 17.0, 20.0]
 SWEEP = dict(dx=0.01, device="cpu", periods=1.5, skip_periods=0.5, samples_per_period=16)
 # columns that depend on the host's speed, not on the physics
 TIMING = {"wall_seconds", "total_seconds", "device", "error"}

@@ -155,8 +155,11 @@ def _inside_tank(x, theta, *, margin):
 
 @pytest.mark.slow
 def test_five_period_coarse_run():
+    # dx = 0.01 m (3 layers of water, the sweeps' spacing). Measured 2026-12-19 (CPU): A1 = 0.386 of the
+    # rigid-liquid moment (0.387 at dx = 0.006), relative residuals 0.28 (2 harmonics) and 0.89 (1);
+    # at the end every particle lies within the inner box (the farthest 0.27 dx inside its faces)
     omega = 8.0
-    sc = ws.scenes.sloshing_tank(omega, dx=0.006)
+    sc = ws.scenes.sloshing_tank(omega, dx=0.01)
     period = 2 * math.pi / omega
     res = ws.run(sc, 5 * period, output_dt=period / 40)
     assert len(res.times) == 201
@@ -169,7 +172,7 @@ def test_five_period_coarse_run():
     # no particle leaks through the rolling walls
     kind = res.particles["kind"]
     x = res.particles["x"][kind == 0]
-    assert np.all(_inside_tank(x, res.series["roll"][-1], margin=0.5 * sc.dx))
+    assert np.all(_inside_tank(x, res.series["roll"][-1], margin=0.003))  # m: half the former dx, 0.3 dx here
     f1 = ws.analysis.fit_moment(res.times, m, omega, harmonics=1)
     f2 = ws.analysis.fit_moment(res.times, m, omega, harmonics=2)
     # a moment of the right size: between the quasi-static moment at 6 deg and the moment of the
@@ -192,9 +195,10 @@ def test_sweep_writes_a_row_per_run_and_the_fits_of_its_series(tmp_path, capsys)
     with pytest.raises(ValueError, match="omega"):
         sweeps.parse_omegas("1:10")
     csv = tmp_path / "sweep.csv"
-    sw = ws.sweeps.sloshing("9,10", 0.01, "cpu", periods=2, csv=str(csv))
+    # fast rolls (4,239 and 4,147 steps; 9 and 10 rad/s took 6,522 and 6,034): the table is what is checked
+    sw = ws.sweeps.sloshing("19,20", 0.01, "cpu", periods=2, csv=str(csv))
     table = sweeps.read_sloshing_table(csv)
-    assert sorted(table["omega"]) == [9.0, 10.0]
+    assert sorted(table["omega"]) == [19.0, 20.0]
     for run in sw.runs:
         fit = ws.analysis.fit_moment(run.times, run.moment, run.row["omega"], harmonics=2)
         k = list(table["omega"]).index(run.row["omega"])

@@ -5,7 +5,7 @@ c0 = 10 m/s, Wendland C2 at h = 2 dx without artificial viscosity (the scheme th
 height along the flume, docs/validation/waves.md; with the default scheme the reflected wave loses
 a third of its height on its way back and the measured coefficient would flatter the zone). Three
 probes at Mansard and Funke's spacings (:func:`warpsph.cases.waves.reflection.reflection_flume`),
-two periods after the reflected wave is back. With the zone (1.5 L, 10 1/s at the wall) against
+over the period after the reflected wave is back. With the zone (1.5 L, 10 1/s at the wall) against
 the bare wall.
 """
 
@@ -20,7 +20,9 @@ SCHEME = dict(kernel="wendland_c2", h_factor=2.0, alpha=0.0, c0=10.0)
 
 def _reflection(zone):
     scene = reflection_flume(0.025, maker=piston(period=0.8, height=0.04), depth=0.2, damping_lengths=zone, **SCHEME)
-    window = reflection_window(scene.params, periods=2)
+    # one period: measured 2026-12-19 (CPU), bare wall 0.654 (0.663 over two periods), zone 4.7 % (4.5 %),
+    # its reflected height 0.055 of the bare wall's (0.048), incident 20.05 mm (19.94 mm)
+    window = reflection_window(scene.params, periods=1)
     # at the bare wall the doubled wave's run-up may poke a particle into the wall (measured at dx =
     # 0.02 m, t = 7.8 s): the reference counts its health failures instead of stopping
     res = run(scene, t_end=window[1], output_dt=0.02, device="cpu", health="count" if zone == 0 else "stop")

@@ -1,6 +1,7 @@
 """Bad input, scene composition and the command line."""
 
 import json
+import os
 import subprocess
 import sys
 
@@ -61,8 +62,8 @@ def test_polyline_walls_follow_the_side_rule():
     np.testing.assert_allclose(np.unique(np.round(below, 6)), [-0.025, -0.015, -0.005])
 
 
-def _fresh_python(code):
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
+def _fresh_python(code, *args):
+    out = subprocess.run([sys.executable, "-c", code, *args], capture_output=True, text=True, timeout=600)
     assert out.returncode == 0, out.stderr
     return out.stdout
 
@@ -96,17 +97,61 @@ def test_every_scene_is_checked_for_its_imports():
     assert set(SCENE_FEATURES) == set(ws.scenes.__all__) == set(CASE_OF_SCENE)
 
 
+# What a scene loads in a fresh interpreter that has imported warpsph: its declared features and the
+# warpsph modules loaded once it has built and run. One interpreter imports warpsph, then forks a child
+# per scene, which starts from that state as a new interpreter would (Warp is started in the child,
+# by the run); a fresh interpreter per scene took twice as long (2026-12-19: 22 s against 11 s).
+_SCENE_IMPORTS = """
+import json, os, sys
+import warpsph as ws
+
+def imports(expr):
+    scene = eval(expr)
+    ws.run(scene, t_end=0.002, output_dt=0.001)
+    declared = sorted({c.module.split('.')[2] for c in scene.components if c.module.startswith('warpsph.features.')})
+    return [declared, sorted(m for m in sys.modules if m.startswith('warpsph'))]
+
+for name, expr in json.loads(sys.argv[1]).items():
+    if not hasattr(os, "fork"):  # (Windows) the fixture passes one scene per interpreter
+        print("SCENE", json.dumps([name, imports(expr)]))
+        continue
+    read, write = os.pipe()
+    pid = os.fork()
+    if pid == 0:
+        os.close(read)
+        try:
+            out = imports(expr)
+        except BaseException as e:
+            out = repr(e)
+        with os.fdopen(write, "w") as f:
+            f.write(json.dumps(out))
+        os._exit(0)
+    os.close(write)
+    with os.fdopen(read) as f:
+        out = json.loads(f.read())
+    os.waitpid(pid, 0)
+    print("SCENE", json.dumps([name, out]))
+"""
+
+
+@pytest.fixture(scope="module")
+def scene_imports():
+    if hasattr(os, "fork"):
+        runs = [{name: expr for name, (expr, _) in SCENE_FEATURES.items()}]
+    else:
+        runs = [{name: expr} for name, (expr, _) in SCENE_FEATURES.items()]
+    found = {}
+    for scenes in runs:
+        lines = _fresh_python(_SCENE_IMPORTS, json.dumps(scenes)).splitlines()
+        found.update(json.loads(line[len("SCENE "):]) for line in lines if line.startswith("SCENE "))
+    return found
+
+
 @pytest.mark.parametrize("name", sorted(SCENE_FEATURES))
-def test_each_scene_imports_only_its_features(name):
+def test_each_scene_imports_only_its_features(name, scene_imports):
     expr, features = SCENE_FEATURES[name]
-    code = (
-        "import sys, json, warpsph as ws\n"
-        f"scene = {expr}\n"
-        "ws.run(scene, t_end=0.002, output_dt=0.001)\n"
-        "declared = sorted({c.module.split('.')[2] for c in scene.components if c.module.startswith('warpsph.features.')})\n"
-        "print(json.dumps([declared, sorted(m for m in sys.modules if m.startswith('warpsph'))]))\n"
-    )
-    declared, mods = json.loads(_fresh_python(code).strip().splitlines()[-1])
+    assert not isinstance(scene_imports[name], str), scene_imports[name]  # the child's exception
+    declared, mods = scene_imports[name]
     assert set(declared) == features
     # a feature's spec (no Warp code) may be imported by a scene module; its component and kernels not
     loaded = {m.split(".")[2] for m in mods if m.startswith("warpsph.features.") and m.endswith((".component", ".kernels"))}

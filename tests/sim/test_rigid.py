@@ -26,9 +26,12 @@ def _box(draft, x=1.0, **kw):
 def test_box_settles_at_archimedes_draft(start_draft):
     scene = boxes_in_tank(DX, boxes=[_box(start_draft, dofs=("y",))], tank_length=2.0, depth=DEPTH, c0=C0,
                           damping=0.6, elevation_probes={"level_left": 0.7, "level_right": 1.3})
-    res = ws.run(scene, t_end=2.5, output_dt=0.02)
+    # the means over t = 1.2 to 2 s; measured 2026-12-19 (CPU), released high / deep: draft +0.58 % / -0.35 %
+    # of Archimedes', load +0.18 % / -0.16 % of the weight (over t = 1.5 to 2.5 s: -0.77 / +0.37 % and
+    # -0.18 / +0.16 %)
+    res = ws.run(scene, t_end=2.0, output_dt=0.02)
     t = res.times
-    late = t >= 1.5
+    late = t >= 1.2
     y = res.series["box.y"]
     level = 0.5 * (res.series["level_left"] + res.series["level_right"])
     keel = y - 0.5 * HEIGHT

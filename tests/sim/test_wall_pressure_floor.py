@@ -14,7 +14,11 @@ import warpsph as ws
 @pytest.mark.slow
 @pytest.mark.parametrize("floor", [0.0])
 def test_resonant_sloshing_keeps_particles_out_of_the_lid(floor):
-    scene = ws.scenes.sloshing_tank(4.0, dx=0.004, wall_pressure_floor=floor)
+    # dx = 0.005 m (6 layers of water), two periods: the jets reach the lid, and the plain walls fail
+    # here as at 0.004. Measured 2026-12-19 (CPU, this run): floored, no health failure and 3.4 %
+    # largest compression (4.9 % at dx = 0.004); plain walls (wall_pressure_floor=None): 2 outputs
+    # with particles in the wall and up to 42 % compression, the first failure at the lid at t = 2.59 s
+    scene = ws.scenes.sloshing_tank(4.0, dx=0.005, wall_pressure_floor=floor)
     period = 2 * np.pi / 4.0
     res = ws.run(scene, t_end=2 * period, output_dt=period / 40, health="count")
     failures = (res.stats.get("health") or {}).get("failures", {})
