@@ -4,8 +4,8 @@
 
 For every spacing and roll frequency, runs ``ws.scenes.sloshing_tank(omega, dx)`` for ``--periods``
 roll periods (40 outputs per period, ``health="count"``) twice: the fluid's own pressure floored
-where it meets a wall (``floor_fluid_at_walls=True``, the default) and not (``False``, the scheme
-before). Prints one table row per run: A1 and the phase lag alpha1 of eq. 17 (fitted after the
+where it meets a wall (``floor_fluid_at_walls=True``, the default from 2026-12-16 to 2026-12-21)
+and not (``False``, the scheme before and the default again since these runs). Prints one table row per run: A1 and the phase lag alpha1 of eq. 17 (fitted after the
 first period), the failed outputs of each health check, the outputs with particles inside a wall's
 solid and the most such particles at one output. Writes the rows, the command, the device and the
 date as JSON to ``--out``. See docs/stability.md, "Lone particles on a drying wall".

@@ -71,9 +71,11 @@ class PhysicsOptions:
     wall_pressure_floor: float | None = option(None, "Pa", "smallest pressure the Adami extrapolation gives a wall "
                                                "particle (None: none; 0 stops walls from pulling fluid in)",
                                                optional=True)
-    floor_fluid_at_walls: bool = option(True, "", "floor the fluid's own pressure at wall_pressure_floor too where it "
-                                        "meets a wall, so no tension pulls a lone particle into a drying wall "
-                                        "(no effect without a floor)", device=True, cli=False)
+    floor_fluid_at_walls: bool = option(False, "", "floor the fluid's own pressure at wall_pressure_floor too where it "
+                                        "meets a wall (no effect without a floor). Off by default: in the sloshing "
+                                        "tank it did not remove the drying walls' crossed_wall failures and it let "
+                                        "walls release particles at low density (docs/stability.md, 2026-12-21)",
+                                        device=True, cli=False)
 
     def __post_init__(self):
         check(self)

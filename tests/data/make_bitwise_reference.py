@@ -23,10 +23,12 @@ def runs():
     import warpsph as ws
 
     yield "hydrostatic", ws.scenes.hydrostatic_tank(0.02), dict(t_end=0.1, output_dt=0.02)
-    yield "sloshing", ws.scenes.sloshing_tank(4.0, dx=0.008), dict(t_end=0.06, output_dt=0.02)
+    # floor_fluid_at_walls=True: the default when the series were recorded (off since 2026-12-21)
+    yield "sloshing", ws.scenes.sloshing_tank(4.0, dx=0.008, floor_fluid_at_walls=True), dict(t_end=0.06, output_dt=0.02)
     # the ship as it was recorded: one-sided walls thickened to 4 layers (two-sided walls, added
     # since, build another ship; tests/sim/test_two_sided_walls.py checks them)
-    yield "ballast", ws.scenes.ballast_ship(case=3, H=0.5, dx=0.04, thicken_walls=True, two_sided_walls=False), \
+    yield "ballast", ws.scenes.ballast_ship(case=3, H=0.5, dx=0.04, thicken_walls=True, two_sided_walls=False,
+                                            floor_fluid_at_walls=True), \
         dict(t_end=0.06, output_dt=0.02)
 
 

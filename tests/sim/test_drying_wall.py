@@ -5,7 +5,9 @@ a particle on the floor whose fluid neighbours all leave (the dry high end of a 
 bottom) loses their kernel sum, about half of rho0 at h = 1.3 dx, and keeps that low density and
 its tension. With the wall's pressure floored at 0, its own negative pressure in the fluid-wall
 pair term pulled it into the wall's first layers; ``floor_fluid_at_walls`` floors it at the wall's
-floor too (docs/stability.md, "Lone particles on a drying wall").
+floor too (docs/stability.md, "Lone particles on a drying wall"). What these tests check holds for
+one particle; in the sloshing tank the option did not remove the drying walls' failures and let
+walls release particles at low density (measured 2026-12-21), so it is off by default.
 """
 
 import numpy as np

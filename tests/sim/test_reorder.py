@@ -3,8 +3,7 @@
 ``reorder_every`` sorts the fluid particles by hash-grid cell between blocks of steps
 (:mod:`warpsph.sim.reorder`). Every array indexed by fluid particle must follow the permutation,
 and the hash grid be rebuilt, or an output recorded right after a reorder reads one particle's
-pressure at another's position: the sloshing tank's vertical load was -3 N/m instead of -216 (-171
-since the fluid's pressure is floored at floored walls).
+pressure at another's position: the sloshing tank's vertical load was -3 N/m instead of -216.
 
 How close "equal" is: the reorder falls after the last step before the record, so the state at the
 record is bitwise that of a run without reordering, only permuted (checked below: the final
@@ -112,9 +111,9 @@ def test_loads_moment_and_probes_right_after_a_reorder(sloshing):
     scene, plain, reordered = sloshing
     # the step that lands on 0.0128 s is step 129: the reorder falls in the launch that reaches it
     assert list(plain.series["steps"]) == list(reordered.series["steps"]) == [0, 129, 258]
-    # -171 N/m for a weight of 188 N/m in the abrupt start's acoustic transient (-216 before the fluid's
-    # pressure was floored at the floored walls, 2026-12-16); the defect recorded -3
-    assert plain.series["tank.fy"][1] == pytest.approx(-171.1, abs=1.0)
+    # -216 N/m for a weight of 188 N/m in the abrupt start's acoustic transient, the figure (-171
+    # with floor_fluid_at_walls=True, the default from 2026-12-16 to 2026-12-21); the defect recorded -3
+    assert plain.series["tank.fy"][1] == pytest.approx(-216.0, abs=1.0)
     assert_same_record(plain, reordered, 0, scales(scene, 0.03))
     assert_same_record(plain, reordered, 1, scales(scene, 0.03))
 

@@ -15,8 +15,9 @@ import warpsph as ws
 @pytest.mark.parametrize("floor", [0.0])
 def test_resonant_sloshing_keeps_particles_out_of_the_lid(floor):
     # dx = 0.005 m (6 layers of water), two periods: the jets reach the lid, and the plain walls fail
-    # here as at 0.004. Measured 2026-12-19 (CPU, this run): floored, no health failure and 3.4 %
-    # largest compression (4.9 % at dx = 0.004); plain walls (wall_pressure_floor=None): 2 outputs
+    # here as at 0.004. Measured (CPU, this run): floored walls, no health failure and 4.9 % largest
+    # compression (2026-12-21, the fluid's tension kept, the default; 3.4 % with floor_fluid_at_walls,
+    # 2026-12-19); plain walls (wall_pressure_floor=None): 2 outputs
     # with particles in the wall and up to 42 % compression, the first failure at the lid at t = 2.59 s
     scene = ws.scenes.sloshing_tank(4.0, dx=0.005, wall_pressure_floor=floor)
     period = 2 * np.pi / 4.0
