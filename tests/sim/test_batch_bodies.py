@@ -146,7 +146,7 @@ def test_batched_ballast_sweep_counts_or_keeps_the_series_of_failed_members(tmp_
     assert counted.failures == [] and len(counted.runs) == 2
     for r in counted.runs:
         assert r.row["t_end"] == pytest.approx(0.05)
-        assert r.row["health_failures"].startswith("density:") and int(r.row["health_failures"].split(":")[1]) >= 1
+        assert r.row["health_failures"] >= 1 and r.stats["health"]["failures"].get("density", 0) >= 1
     stopped = ws.sweeps.ballast([1, 2], [0.4], batch=2, series_dir=str(tmp_path), **kw)
     assert stopped.runs == [] and sorted((f.task["case"], f.task["H"]) for f in stopped.failures) == [(1, 0.4), (2, 0.4)]
     for c in (1, 2):

@@ -190,6 +190,16 @@ def add_common(p: argparse.ArgumentParser, *, t_end: float | None, dx: float | N
         add_sweep_usd(p, fields=usd_fields)
 
 
+def add_health(p, *, default: str, what: str = "", count_note: str = ""):
+    """``--health stop|count|off`` (the run option ``health``) with this command's default; ``what``
+    names what is checked ("of each run"), ``count_note`` where counted failures appear."""
+    def mark(mode):
+        return " (default)" if mode == default else ""
+    p.add_argument("--health", choices=["stop", "count", "off"], default=default, help=(
+        f"health checks{' ' + what if what else ''}: stop at the first failure{mark('stop')}, count failures"
+        f"{mark('count')}{' ' + count_note if count_note else ''}, or off"))
+
+
 def physics_args(p: argparse.ArgumentParser, *, defaults: dict | None = None):
     """The physics flags, one per option of :class:`warpsph.config.PhysicsOptions` (``defaults``:
     the values this command's scene uses where the user gives none, shown in --help)."""

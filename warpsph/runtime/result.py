@@ -34,6 +34,12 @@ class Result:
         write_series(path, self.series)
 
 
+def failed_outputs(stats: dict) -> int:
+    """The outputs of a run that failed a health check, summed over the checks (a table's
+    ``health_failures``; each check's count is in ``stats["health"]["failures"]``)."""
+    return int(sum(((stats.get("health") or {}).get("failures") or {}).values()))
+
+
 def scene_order(solver) -> np.ndarray:
     """Memory index of each scene particle (n,), int64: the fluid may have been sorted by grid cell
     (:mod:`warpsph.sim.reorder`, ``solver.fluid_ids`` holds each slot's scene index); walls keep

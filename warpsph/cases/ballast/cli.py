@@ -14,7 +14,7 @@ import numpy as np
 
 from ...parallel import make_executor
 from ...runtime.run import run
-from ..commands import (add_common, command, emit, physics_args, physics_kwargs, positive_float, prepare_outputs,
+from ..commands import (add_common, add_health, command, emit, physics_args, physics_kwargs, positive_float, prepare_outputs,
                         progress_line, run_kwargs, summary, sweep_outputs)
 from . import plots, study
 from .analysis import hydrostatics, righting_lever
@@ -71,9 +71,8 @@ def _ship_args(p):
     g.add_argument("--one-sided-walls", action="store_true", help=(
         "build every wall between two waters one-sided, thickened to 4 layers at h = 1.3 dx (the ship of warpsph "
         "before 2026-12-19; default: thin walls two-sided, docs/walls.md)"))
-    g.add_argument("--health", choices=["stop", "count", "off"], default="stop", help=(
-        "health checks: stop a run at the first failure (default; a batch then reruns its other ships), count the "
-        "failures per run and go on (they appear in the table's health_failures), or off"))
+    add_health(g, default="stop", what="of each run (a batch reruns its other ships after a stop)",
+               count_note="and go on (the table's health_failures)")
     g.add_argument("--flume", choices=sorted(FLUMES), default="reference", help=(
         "reference: 0.5 m of water, the paper's figure; deep: 1 m of water, every case clear of the floor at any "
         "heel, the hull held until 1 s, the flap from 1.5 s (assets/ballast_flume_deep.json; its study runs "

@@ -24,6 +24,7 @@ import numpy as np
 
 from ...io.paths import per_run_paths
 from ...parallel import is_warpsph_executor, run_futures, run_sweep
+from ...runtime.result import failed_outputs
 from ...runtime.run import run
 from .batched import run_batched_ships
 from .flume import run_flume  # noqa: F401 (named by warpsph.sweeps)
@@ -67,14 +68,7 @@ class BallastRun:
                 "steps": s.get("steps"), "wall_seconds": wall,
                 "steps_per_second": (s.get("steps", 0) / wall) if wall > 0 else float("nan"),
                 "device": s.get("device"), "dx": s.get("dx"), "t_end": float(self.times[-1]),
-                "health_failures": _failures(s)}
-
-
-def _failures(stats: dict) -> str:
-    """The run's health failures, ``check:outputs`` joined by spaces ("" when none): counted by
-    ``health="count"``; a stopped run does not reach the table, it is listed among the failures."""
-    failures = (stats.get("health") or {}).get("failures") or {}
-    return " ".join(f"{k}:{v}" for k, v in sorted(failures.items()))
+                "health_failures": failed_outputs(s)}
 
 
 class _Snapshots:
@@ -299,5 +293,5 @@ def format_table(rows: list[dict]) -> str:
         cap = "-" if r["capsized_at"] is None else f"{r['capsized_at']:.2f}"
         lines.append(f"| {r['H']:g} | {r['case']} | {r['max_roll_deg']:.1f} | {cap} | "
                      f"{r['fluid_particles']} + {r['wall_particles']} | {r['steps']} | {r['wall_seconds']:.1f} "
-                     f"| {r.get('health_failures') or '-'} |")
+                     f"| {r.get('health_failures', 0)} |")
     return "\n".join(lines)

@@ -11,8 +11,9 @@ from ...analysis.sloshing import fit_moment
 from ...config import RunOptions
 from ...parallel import make_executor
 from ...runtime.run import run
-from ..commands import (add_common, add_sweep_usd, command, emit, physics_args, physics_kwargs, positive_float,
-                        positive_int, progress_line, refuse_short_run, run_kwargs, summary, sweep_outputs)
+from ..commands import (add_common, add_health, add_sweep_usd, command, emit, physics_args, physics_kwargs,
+                        positive_float, positive_int, progress_line, refuse_short_run, run_kwargs, summary,
+                        sweep_outputs)
 from . import plots, study
 from .scene import sloshing_tank
 
@@ -59,8 +60,7 @@ def cmd_slosh(argv):
                    help="roll periods to run, when --t-end is not given (default 5)")
     p.add_argument("--skip-periods", type=float, default=1.0, help="periods left out of the fits (default 1)")
     p.add_argument("--plot", default=None, metavar="PNG", help="write the moment with its fitted curves (paper figs. 4-5)")
-    p.add_argument("--health", choices=["stop", "count", "off"], default="count",
-                   help="health checks: stop at the first failure, count failures (default), or off")
+    add_health(p, default="count")
     add_common(p, t_end=None, dx=0.002, t_end_help="(default --periods roll periods 2 pi / omega; at least "
                                                    "--skip-periods + 1 periods, for the fits)",
                output_dt_help="default a fortieth of the roll period, 2 pi / (40 omega)")
@@ -136,8 +136,7 @@ def cmd_slosh_sweep(argv):
     p.add_argument("--scheduler", default=None, metavar="ADDRESS", help=(
         "run on the Dask cluster at ADDRESS (tcp://host:8786): one run per worker, its device from the "
         "worker's WARPSPH_DEVICE"))
-    p.add_argument("--health", choices=["stop", "count", "off"], default="count",
-                   help="health checks of each run: stop it at the first failure, count failures (default), or off")
+    add_health(p, default="count", what="of each run")
     p.add_argument("--batch", type=int, default=0, metavar="N", help=(
         "run the frequencies N at a time as one batched scene on the device (0: one run each; "
         "members share c0 and dt)"))

@@ -24,6 +24,7 @@ from ...errors import SimulationError
 from ...io.csv import write_series
 from ...io.paths import per_run_paths
 from ...runtime import batch
+from ...runtime.result import failed_outputs
 from ...runtime.run import run
 from .plots import plot_moment_fit, plot_sloshing_sweep
 from .scene import natural_frequency, sloshing_tank
@@ -211,7 +212,7 @@ def _row(scene, res, dx: float, periods: float, *, device: str, max_density_erro
             "periods": float(periods), "fluid_particles": scene.n_fluid, "particles": scene.n_particles,
             "steps": res.stats["steps"], "wall_seconds": res.stats["wall_seconds"], "device": device, "c0": scene.c0,
             "max_density_error": max_density_error,
-            "health_failures": int(sum((res.stats.get("health") or {}).get("failures", {}).values())), "error": error}
+            "health_failures": failed_outputs(res.stats), "error": error}
 
 
 def _fits(res, omega: float, skip_periods: float):
