@@ -193,3 +193,16 @@ def test_resume_on_a_machine_without_the_run_s_device(dam, tmp_path):
         res = ws.resume(str(ck), t_end=T_END)
     assert res.stats["device"] == "cpu"
     assert_same_run(full, res)  # the same device as the uninterrupted run after all
+
+
+def test_two_sided_walls_resumed_are_identical(tmp_path):
+    # a bulkhead wet on both sides keeps a second wall state (side B): a checkpoint must carry it,
+    # or the first loads after a resume mix the two waters
+    from test_two_sided_walls import split_tank
+    scene = split_tank(two_sided=True, body=True)
+    full = ws.run(scene, t_end=0.04, output_dt=0.01, health="off")
+    ck = tmp_path / "ck"
+    ws.run(scene, t_end=0.02, output_dt=0.01, health="off", checkpoint=str(ck), checkpoint_dt=0.02)
+    res = ws.resume(str(ck), t_end=0.04)
+    assert_same_run(full, res)
+    assert any(k.startswith("bulkhead") for k in res.series)

@@ -4,7 +4,9 @@ The paper gives a sketch only; the reference case is ``assets/ballast_ship.json`
 :class:`warpsph.cases.ballast.ship.ShipSpec` (every number a parameter: pass
 ``params={"hull": {"mass": 300.0}}`` to change one). The layout, from the left:
 
-- a flap wave maker hinged at ``flap.hinge_height`` at x = 0, angle A r(t) sin(2 pi t / T);
+- a flap wave maker hinged at ``flap.hinge_height`` at x = 0, angle A r(t) sin(2 pi t / T), built as the
+  wave flumes' paddle (:class:`warpsph.features.moving_walls.paddle.WaveMaker`, ``ballast_ship(maker=...)``
+  for another);
 - still water ``tank.water_depth`` deep over ``tank.length``, a damping zone over the last
   ``tank.damping_length`` (:mod:`warpsph.features.damping`);
 - the hull, a closed rectangular section (outer ``beam`` x ``depth``, walls and deck ``wall``
@@ -24,7 +26,7 @@ import numpy as np
 
 from ...analysis.polygons import box, level_for_area
 from ...features.damping.spec import damping_zone
-from ...features.moving_walls.spec import prescribed_rotation
+from ...features.moving_walls.paddle import WaveMaker
 from ...scene import Scene, SceneBuilder, geometry
 from ..params import CaseParams
 from .analysis import Hydrostatics, hydrostatics, righting_lever
@@ -69,6 +71,9 @@ class BallastShipParams(CaseParams):
     """x of the free-surface elevation probes ``eta_X`` (m from the flap)."""
     wall_pressure_floor: float | None
     """Smallest wall pressure of the Adami extrapolation (Pa); None: none."""
+    wave_maker: str = ""
+    """The wave maker that moved ("flap: harmonic ..."; a ``maker`` given to :func:`ballast_ship` in
+    place of the spec's flap says so here); "": calm water."""
 
     def report(self) -> dict:
         """What every report of a run states about the ship as built (the JSON summary of ``warpsph
@@ -90,18 +95,32 @@ class BallastFlumeParams(CaseParams):
     """The flap wave maker."""
     probes: tuple[float, ...]
     """x of the free-surface elevation probes ``eta_X`` (m from the flap)."""
+    wave_maker: str = ""
+    """The wave maker that moved (as :attr:`BallastShipParams.wave_maker`)."""
 
 
 def _rect(x0, x1, y0, y1):
     return [(x0, y0), (x1, y0), (x1, y1), (x0, y1), (x0, y0)]
 
 
-def _flume(b: SceneBuilder, p: ShipSpec, hull_box=None, *, sea_where=None, flap_moves: bool = True):
-    tank, flap = p.tank, p.flap
+def _flume(b: SceneBuilder, p: ShipSpec, hull_box=None, *, sea_where=None, flap_moves: bool = True,
+           maker: WaveMaker | None = None) -> str:
+    """The tank, its sea, the wave maker at x = 0 (``maker``, default the flap of ``p``) and the damping
+    zone into ``b``; returns the wave maker's description ("" when it does not move)."""
+    tank = p.tank
     L, depth, height = tank.length, tank.water_depth, tank.height
     if not (L > tank.damping_length > 0):
         raise ValueError(f"damping_length={tank.damping_length} must lie in (0, length={L}) m")
+    if maker is None:
+        maker = p.flap.maker()
+    elif not isinstance(maker, WaveMaker):
+        raise ValueError(f"maker={maker!r} must be a WaveMaker: warpsph.features.moving_walls.paddle.flap(...) or "
+                         "piston(...)")
+    moves = flap_moves and maker is not None
     back = b.wall_layers * b.dx
+    if moves and maker.kind == "piston":
+        # a piston's face goes behind x = 0: the floor reaches under it (a flap turns above its hinge)
+        back += maker.reach(depth, height, g=b.g)[0]
     if sea_where is not None:
         # a heeled hull does not follow the lattice: one block, the particles in or near the hull dropped
         b.add_fluid_box((0.0, 0.0), (L, depth), surface=depth, where=sea_where)
@@ -115,16 +134,19 @@ def _flume(b: SceneBuilder, p: ShipSpec, hull_box=None, *, sea_where=None, flap_
         b.add_fluid_box((x0, 0.0), (x1, keel), surface=depth)
         b.add_fluid_box((x1, 0.0), (L, depth), surface=depth)
     b.add_walls(polyline=[(-back, 0.0), (L, 0.0), (L, height)], side="right", name="tank")
-    hinge = float(flap.hinge_height)
-    if hinge > 0:
-        # a flap hinged above the floor: the wall below its hinge stays put
-        b.add_walls(polyline=[(0.0, 0.0), (0.0, hinge)], side="left", name="flap_base")
-    b.add_walls(polyline=[(0.0, hinge), (0.0, height)], side="left", name="flap")
-    if flap_moves and flap.amplitude_deg != 0:
-        b.add_component(prescribed_rotation("flap", pivot=(0.0, hinge), amplitude=math.radians(flap.amplitude_deg),
-                                            omega=2 * math.pi / flap.period, ramp_time=flap.ramp_time,
-                                            start_time=flap.start_time))
+    if moves:
+        # the wave flumes' paddle: walls "flap" (and "flap_base" below a hinge above the floor), its motion
+        motion = maker.add_to(b, depth=depth, wall_height=height, x=0.0, name="flap")
+        described = f"{maker.kind}: {motion.source}"
+    else:
+        hinge = float(p.flap.hinge_height) if maker is None or maker.kind == "flap" else 0.0
+        if hinge > 0:
+            # a flap hinged above the floor: the wall below its hinge stays put
+            b.add_walls(polyline=[(0.0, 0.0), (0.0, hinge)], side="left", name="flap_base")
+        b.add_walls(polyline=[(0.0, hinge), (0.0, height)], side="left", name="flap")
+        described = ""
     b.add_component(damping_zone(L - tank.damping_length, L, beta_max=tank.damping_rate, name="beach"))
+    return described
 
 
 def _builder(dx, p: ShipSpec, c0, physics):
@@ -187,7 +209,8 @@ SEA_BAND_LAYERS = 3
 reach: the first wall layer is dx/2 inside the face, its kernel reaches 2h = 2.6 dx)."""
 
 
-def _heeled_sea(b: SceneBuilder, p: ShipSpec, cog, heel: float, H: float, flap_moves: bool):
+def _heeled_sea(b: SceneBuilder, p: ShipSpec, cog, heel: float, H: float, flap_moves: bool,
+                maker: WaveMaker | None = None) -> str:
     """The sea round a heeled hull: a band of ``SEA_BAND_LAYERS`` rows on the hull's lattice (the
     first row dx/2 from each face, as upright), the rest on the tank's lattice.
 
@@ -215,7 +238,7 @@ def _heeled_sea(b: SceneBuilder, p: ShipSpec, cog, heel: float, H: float, flap_m
     def band(x):
         return (x[:, 1] < depth) & (x[:, 1] >= 0.5 * dx - 1e-9)
 
-    _flume(b, p, sea_where=open_sea, flap_moves=flap_moves)
+    described = _flume(b, p, sea_where=open_sea, flap_moves=flap_moves, maker=maker)
     cx, cy = cog
     # the band in the hull frame (upright about G), as three boxes fitted to the faces
     for lo, hi in (((-half - w, -H - w), (-half, top)), ((half, -H - w), (half + w, top)),
@@ -225,18 +248,23 @@ def _heeled_sea(b: SceneBuilder, p: ShipSpec, cog, heel: float, H: float, flap_m
         pts = _earth(pts - np.asarray(cog), cog, heel)
         if band(pts).any():
             b.add_fluid_box(lo_e, hi_e, surface=depth, rotation=(cog, heel), where=band)
+    return described
 
 
 def ballast_ship(case: int = 1, H: float = 0.5, dx: float | None = None, *, heel: float = 0.0, flap: bool = True,
                  wall_pressure_floor: float | None = 0.0, params: ShipSpec | dict | None = None,
                  c0: float | None = None, thicken_walls: bool = False,
-                 probes=(2.0, 2.5, 3.0), flume: str = "reference", two_sided_walls: bool = True, **physics) -> Scene:
+                 probes=(2.0, 2.5, 3.0), flume: str = "reference", two_sided_walls: bool = True,
+                 maker: WaveMaker | None = None, **physics) -> Scene:
     """The paper's 2D ship in the flap wave tank, ``case`` 1, 2 or 3, G ``H`` m above the keel.
 
     ``dx`` (m, default the reference 0.01), ``c0`` (m/s, default the reference's), ``params``:
     overrides of ``assets/ballast_ship.json`` (nested dicts) or a whole
     :class:`warpsph.cases.ballast.ship.ShipSpec`; ``probes``: x of the free-surface elevation probes
-    ``eta_X`` (m from the flap); ``physics`` goes to :class:`warpsph.SceneBuilder`. ``flume``:
+    ``eta_X`` (m from the flap); ``maker``: a wave maker in place of the spec's flap (the wave flumes'
+    :class:`warpsph.features.moving_walls.paddle.WaveMaker`: a flap of another motion, a piston, a
+    measured record; ``scene.params.wave_maker`` names it); ``physics`` goes to
+    :class:`warpsph.SceneBuilder`. ``flume``:
     "reference" (0.5 m of water, the paper's figure) or "deep" (1 m of water, where every case can
     roll through 90 deg clear of the floor; the hull held until ``hull.release_time``, the flap
     started at ``flap.start_time``: ``assets/ballast_flume_deep.json``), ``params`` on top of it.
@@ -310,7 +338,7 @@ def ballast_ship(case: int = 1, H: float = 0.5, dx: float | None = None, *, heel
         raise ValueError(f"hull centre_x={xc} must keep the hull between the flap and the damping zone")
     if heel == 0.0:
         cog = (xc, keel + H)
-        _flume(b, p, hull_box=(xc - half, xc + half, keel), flap_moves=flap)
+        described = _flume(b, p, hull_box=(xc - half, xc + half, keel), flap_moves=flap, maker=maker)
     else:
         cog = (xc, heeled_cog_height(p, H, heel, masses.total, depth, b.rho0))
         outline = _earth(box(-half, half, -H, hull.depth - H), cog, heel)
@@ -320,7 +348,7 @@ def ballast_ship(case: int = 1, H: float = 0.5, dx: float | None = None, *, heel
         if not (outline[:, 0].min() > 2 * dx and outline[:, 0].max() < tank.length - tank.damping_length):
             raise ValueError(f"heel={heel:.4g} rad: the heeled hull leaves the space between the flap and the damping "
                              "zone; move hull.centre_x")
-        _heeled_sea(b, p, cog, heel, H, flap)
+        described = _heeled_sea(b, p, cog, heel, H, flap, maker)
     lines = [_rect(xc - half, xc + half, keel, keel + hull.depth)]
     thick, sides, two_sided = [hull.wall], ["left"], [sided["hull.wall"]]
     if tanks.top is not None:
@@ -357,12 +385,12 @@ def ballast_ship(case: int = 1, H: float = 0.5, dx: float | None = None, *, heel
     gz = float(righting_lever(case, H, [heel], params=p, rho0=b.rho0)[0]) if heel != 0.0 else 0.0
     b.name = f"ballast_ship_case{case}_H{H:g}" + (f"_heel{math.degrees(heel):.3g}deg" if heel else "")
     params = BallastShipParams(
-        case=case, H=float(H), heel=float(heel), flap=bool(flap and p.flap.amplitude_deg != 0), ship=p,
+        case=case, H=float(H), heel=float(heel), flap=bool(described), ship=p,
         thickened_walls=thickened, two_sided_walls=tuple(k for k, v in sided.items() if v and
                                                          (k == "hull.wall" or tanks.bulkheads)), masses=masses, hydrostatics=hydrostatics(case, H, params=p, rho0=b.rho0),
         keel=keel, cog0=(float(cog[0]), float(cog[1])), ballast_laid=ballast_laid,
         hydrostatic_moment0=-gz * masses.total * b.g * math.copysign(1.0, heel) if heel else 0.0,
-        probes=tuple(float(x) for x in probes), wall_pressure_floor=wall_pressure_floor)
+        probes=tuple(float(x) for x in probes), wall_pressure_floor=wall_pressure_floor, wave_maker=described)
     return b.build().replace(params=params)
 
 
@@ -383,17 +411,17 @@ def _thin_hull_message(case: int, H: float, drawn: ShipSpec, built: ShipSpec, b:
 
 
 def wave_flume(dx: float | None = None, *, params: ShipSpec | dict | None = None, c0: float | None = None,
-               probes=(2.0, 2.5, 3.0), flume: str = "reference", **physics) -> Scene:
+               probes=(2.0, 2.5, 3.0), flume: str = "reference", maker: WaveMaker | None = None, **physics) -> Scene:
     """The ballast ship's wave tank without the ship: flap, still water, damping zone, probes ``eta_X``.
 
-    ``dx``, ``c0``, ``params``, ``flume`` as for :func:`ballast_ship`; ``scene.params`` is a
+    ``dx``, ``c0``, ``params``, ``flume``, ``maker`` as for :func:`ballast_ship`; ``scene.params`` is a
     :class:`BallastFlumeParams`.
     """
     p = ship_spec(params, flume=flume)
     b, dx = _builder(dx, p, c0, physics)
-    _flume(b, p)
+    described = _flume(b, p, maker=maker)
     for x in probes:
         b.add_elevation_probe(f"eta_{x:g}", float(x))
     b.name = "wave_flume"
-    params = BallastFlumeParams(tank=p.tank, flap=p.flap, probes=tuple(float(x) for x in probes))
+    params = BallastFlumeParams(tank=p.tank, flap=p.flap, probes=tuple(float(x) for x in probes), wave_maker=described)
     return b.build().replace(params=params)

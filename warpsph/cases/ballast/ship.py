@@ -15,6 +15,7 @@ import numbers
 import pathlib
 from dataclasses import dataclass, field
 
+from ...features.moving_walls.paddle import WaveMaker, flap
 from ...references import asset_path
 from ...scene.geometry import TWO_SIDED_MARGIN, two_sided_thickness
 from ..params import CaseParams
@@ -55,6 +56,16 @@ class FlapSpec(CaseParams):
     """Duration of the (1 - cos) ramp r(t) (s); 0: abrupt."""
     start_time: float = 0.0
     """Time the flap starts (s): it waits upright until then, and r and the sine run in t - start_time."""
+
+    def maker(self) -> WaveMaker | None:
+        """The flap as the wave flumes' :class:`warpsph.features.moving_walls.paddle.WaveMaker` (the same
+        object, checks and motion as ``ws.scenes.wave_flume``); None when it does not move
+        (``amplitude_deg`` 0). The paddle's angle is positive into the water (clockwise), this spec's
+        counter-clockwise like the series ``flap.angle``: hence the sign."""
+        if self.amplitude_deg == 0:
+            return None
+        return flap(period=self.period, amplitude=-math.radians(self.amplitude_deg), hinge_height=self.hinge_height,
+                    ramp_time=self.ramp_time, start_time=self.start_time)
 
 
 @dataclass(frozen=True)

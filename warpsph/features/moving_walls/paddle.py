@@ -38,7 +38,9 @@ class WaveMaker:
     stroke: float | None = None
     """Regular waves: the stroke S (m) at the still-water level (crest to trough of the paddle)."""
     amplitude: float | None = None
-    """Regular waves: the paddle's amplitude, m (piston) or rad (flap)."""
+    """Regular waves: the paddle's amplitude, m (piston) or rad (flap); negative: the paddle first moves
+    away from the water (the same wave half a period later), the motion then exactly -|amplitude| r(t)
+    sin(omega t)."""
     hinge_height: float = 0.0
     """Flap: height of the hinge above the bed (m; negative: below the bed)."""
     ramp_time: float | None = None
@@ -47,6 +49,9 @@ class WaveMaker:
     """Piston, regular waves: add Madsen's (1971) second-harmonic paddle motion."""
     record: Motion | None = None
     """A measured motion instead of a regular wave: angle (rad, into the water positive) or displacement (m)."""
+    start_time: float = 0.0
+    """Regular waves: the paddle waits at rest until this time (s), then the ramp and the wave run in
+    t - start_time (a ship's flume lets the sea settle round a held hull first)."""
 
     def __post_init__(self):
         if self.kind not in MAKERS:
@@ -62,6 +67,10 @@ class WaveMaker:
                 raise ValueError(f"a {self.kind}'s record is in {unit}, this one in {self.record.unit}")
         elif self.period is None or sum(given) != 1:
             raise ValueError("a regular-wave maker needs its period and one of height, stroke or amplitude")
+        if not (math.isfinite(self.start_time) and self.start_time >= 0.0):
+            raise ValueError(f"start_time={self.start_time!r} must be a time >= 0 (s)")
+        if self.start_time and self.record is not None:
+            raise ValueError("start_time is for regular waves: a record starts where its own times say")
         if self.second_order and (self.kind != "piston" or self.record is not None):
             raise ValueError("second_order is Madsen's correction of a piston's regular waves only")
 
@@ -69,8 +78,9 @@ class WaveMaker:
         """The regular wave of linear theory in ``depth`` (m); None for a recorded motion."""
         if self.record is not None:
             return None
+        amplitude = None if self.amplitude is None else abs(self.amplitude)
         return regular_wave(self.kind, self.period, depth, height=self.height, stroke=self.stroke,
-                            amplitude=self.amplitude, hinge_height=self.hinge_height,
+                            amplitude=amplitude, hinge_height=self.hinge_height,
                             second_order=self.second_order, g=g)
 
     def motion(self, depth: float, *, g: float = 9.81) -> Motion:
@@ -80,8 +90,10 @@ class WaveMaker:
         w = self.theory(depth, g=g)
         ramp = 2.0 * self.period if self.ramp_time is None else self.ramp_time
         unit = "rad" if self.kind == "flap" else "m"
-        return harmonic(w.paddle_amplitude, period=self.period, ramp_time=ramp,
-                        amplitude2=w.second_order_amplitude, unit=unit)
+        # an amplitude given is the motion's as given (its sign kept, not rebuilt through the stroke)
+        a1 = w.paddle_amplitude if self.amplitude is None else float(self.amplitude)
+        return harmonic(a1, period=self.period, ramp_time=ramp,
+                        amplitude2=w.second_order_amplitude, unit=unit, start=float(self.start_time))
 
     def reach(self, depth: float, wall_height: float, *, g: float = 9.81) -> tuple[float, float]:
         """How far (m) the paddle's face goes behind and ahead of its rest position, over the motion."""
@@ -157,17 +169,17 @@ class WaveMaker:
 
 
 def flap(*, period=None, height=None, stroke=None, amplitude=None, hinge_height=0.0, ramp_time=None,
-         record=None) -> WaveMaker:
+         record=None, start_time=0.0) -> WaveMaker:
     """A flap wave maker (see :class:`WaveMaker`)."""
     return WaveMaker("flap", period=period, height=height, stroke=stroke, amplitude=amplitude,
-                     hinge_height=hinge_height, ramp_time=ramp_time, record=record)
+                     hinge_height=hinge_height, ramp_time=ramp_time, record=record, start_time=start_time)
 
 
 def piston(*, period=None, height=None, stroke=None, amplitude=None, ramp_time=None, second_order=False,
-           record=None) -> WaveMaker:
+           record=None, start_time=0.0) -> WaveMaker:
     """A piston wave maker (see :class:`WaveMaker`)."""
     return WaveMaker("piston", period=period, height=height, stroke=stroke, amplitude=amplitude,
-                     ramp_time=ramp_time, second_order=second_order, record=record)
+                     ramp_time=ramp_time, second_order=second_order, record=record, start_time=start_time)
 
 
 def _times(motion: Motion) -> np.ndarray:
@@ -175,7 +187,7 @@ def _times(motion: Motion) -> np.ndarray:
         return np.linspace(min(motion.t0, 0.0), motion.end, int(min((motion.end - min(motion.t0, 0.0)) / motion.dt * 2,
                                                                    2_000_000)) + 2)
     period = 2.0 * math.pi / motion.omega
-    return np.linspace(0.0, motion.ramp_time + 2.0 * period, 2001)
+    return np.linspace(0.0, motion.start + motion.ramp_time + 2.0 * period, 2001)
 
 
 def _negated(m: Motion) -> Motion:
