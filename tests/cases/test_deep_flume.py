@@ -70,3 +70,29 @@ def test_bad_release_time_and_flume_named():
         ws.scenes.ballast_ship(1, 0.5, dx=0.04, thicken_walls=True, flume="shallow")
     with pytest.raises(ValueError, match="start_time"):
         ws.scenes.ballast_ship(1, 0.5, dx=0.04, thicken_walls=True, params={"flap": {"start_time": -0.5}})
+
+
+def test_the_ship_flume_takes_the_wave_flumes_makers():
+    from warpsph.cases.ballast.scene import wave_flume
+    from warpsph.features.moving_walls.paddle import piston
+    # the spec's flap is the wave flumes' WaveMaker: its angle is the spec's formula, CCW positive
+    flap = ship_spec(None).flap
+    maker = flap.maker()
+    t = np.linspace(0.0, 3.0, 61)
+    q = maker.motion(0.5).evaluate(t)[0]
+    ramp = np.where(t < flap.ramp_time, 0.5 * (1.0 - np.cos(np.pi * t / flap.ramp_time)), 1.0)
+    np.testing.assert_allclose(-q, math.radians(flap.amplitude_deg) * ramp * np.sin(2 * np.pi * t / flap.period),
+                               rtol=0, atol=1e-12)
+    assert ws.scenes.ballast_ship(1, 0.5, dx=0.04, thicken_walls=True).params.wave_maker.startswith("flap")
+    # a piston in its place: its face retreats behind x = 0 over a floor laid that far, and moves as told
+    p = piston(period=1.0, height=0.02, ramp_time=0.5)
+    sc = wave_flume(dx=0.04, maker=p)
+    behind, _ = p.reach(0.5, sc.params.tank.height)
+    assert behind > 0.005 and sc.params.wave_maker.startswith("piston")
+    tank = next(g for g in sc.wall_groups if g.name == "tank")
+    assert sc.wall_x[tank.start:tank.start + tank.count, 0].min() < -behind
+    res = ws.run(sc, t_end=0.3, output_dt=0.1, device="cpu")
+    np.testing.assert_allclose(res.series["flap.displacement"], p.motion(0.5).evaluate(res.times)[0], rtol=0,
+                               atol=1e-6)
+    with pytest.raises(ValueError, match="maker"):
+        ws.scenes.ballast_ship(1, 0.5, dx=0.04, thicken_walls=True, maker="piston")
