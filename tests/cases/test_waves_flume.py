@@ -128,3 +128,16 @@ def test_standing_wave_tank_starts_with_the_linear_potential_flow():
     assert np.abs(u[near_end]).max() < 0.1 * np.abs(u).max()
     assert np.abs(v[scene.fluid_x[:, 1] < 0.04]).max() < 0.1 * np.abs(v).max()
     assert 1e-3 < p.laminar_rate < 4e-3
+
+
+@pytest.mark.parametrize("dx", [0.02, 0.04])
+def test_the_experiments_flumes_fill_their_depth_from_the_bed(dx):
+    # the lattice's rows fit the depth (0.31 m at dx = 0.02 m: 16 rows of 0.019375 m), so the first
+    # lies 0.484 dx up: kept, not dropped as by a half-dx test, which left a row's gap under the water
+    from warpsph.cases.waves.experiments import ciemito_flume, hadzic_flume
+    for make in (ciemito_flume, hadzic_flume):
+        scene = make(dx)
+        scene = scene[0] if isinstance(scene, tuple) else scene
+        flat = scene.fluid_x[:, 0] < 1.0
+        lowest = scene.fluid_x[flat, 1].min() / dx
+        assert 0.45 < lowest < 0.55, (make.__name__, lowest)

@@ -74,8 +74,13 @@ def _bed_flume(dx, maker: WaveMaker, *, depth: float, bed, wall_height: float, g
     x_end = float(xs[-1])
 
     def above_bed(p):
-        # keep the fluid lattice half a spacing off the sloping bed, as the boxes are off flat walls
-        return p[:, 1] >= np.interp(p[:, 0], xs, zs) + 0.5 * dx - 1e-9 * dx
+        # keep the fluid lattice half a row off the sloping bed, as the boxes are off flat walls; the
+        # row spacing is the lattice's (its rows fit the depth, so not dx): with dx, the first row of
+        # 0.31 m at dx = 0.02 m (0.484 dx up) was dropped, the water fell into the gap and the start
+        # compressed it by 4 %
+        ys = np.unique(p[:, 1])
+        dy = float(np.min(np.diff(ys))) if len(ys) > 1 else dx
+        return p[:, 1] >= np.interp(p[:, 0], xs, zs) + 0.5 * dy - 1e-9 * dx
 
     b.add_fluid_box((0.0, 0.0), (x_end, depth), surface=depth, where=above_bed)
     b.add_walls(polyline=[(-back, 0.0)] + [tuple(p) for p in bed] + [(x_end, wall_height)], side="right",
