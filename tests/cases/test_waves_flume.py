@@ -141,3 +141,12 @@ def test_the_experiments_flumes_fill_their_depth_from_the_bed(dx):
         flat = scene.fluid_x[:, 0] < 1.0
         lowest = scene.fluid_x[flat, 1].min() / dx
         assert 0.45 < lowest < 0.55, (make.__name__, lowest)
+    # over the beach too: each column's first particle half a row off the slope (a staircase cut of
+    # one lattice left it 0.55 to 1.44 dx off, and the rows fell into the gaps at the start)
+    scene = hadzic_flume(dx)
+    scene = scene[0] if isinstance(scene, tuple) else scene
+    x, y = scene.fluid_x[:, 0], scene.fluid_x[:, 1]
+    for xc in np.unique(x[(x > 4.2) & (x < 6.0)]):
+        bed = 0.1 * (xc - 4.0)
+        gap = (y[x == xc].min() - bed) / dx
+        assert 0.42 < gap < 0.58, (xc, gap)

@@ -73,16 +73,21 @@ def _bed_flume(dx, maker: WaveMaker, *, depth: float, bed, wall_height: float, g
     xs, zs = np.array(bed, dtype=float).T
     x_end = float(xs[-1])
 
-    def above_bed(p):
-        # keep the fluid lattice half a row off the sloping bed, as the boxes are off flat walls; the
-        # row spacing is the lattice's (its rows fit the depth, so not dx): with dx, the first row of
-        # 0.31 m at dx = 0.02 m (0.484 dx up) was dropped, the water fell into the gap and the start
-        # compressed it by 4 %
-        ys = np.unique(p[:, 1])
-        dy = float(np.min(np.diff(ys))) if len(ys) > 1 else dx
-        return p[:, 1] >= np.interp(p[:, 0], xs, zs) + 0.5 * dy - 1e-9 * dx
-
-    b.add_fluid_box((0.0, 0.0), (x_end, depth), surface=depth, where=above_bed)
+    # the water over the flat bed is one lattice box; over the slope each lattice column is a box of
+    # its own from the bed up, its rows fitted to the column's depth, so that its first particle sits
+    # half a row off the bed as over a flat one. A staircase cut of one lattice left the first row
+    # 0.55 to 1.44 dx off the beach (median 0.95): the rows fell into the gaps at the start and
+    # compressed the water by 3.1 % at the beach at t = 0.05 s (Hadzic, dx = 0.02 m)
+    flat_end = float(xs[0])
+    b.add_fluid_box((0.0, 0.0), (flat_end, depth), surface=depth)
+    # columns at least dx wide (the builder's smallest box), as many as fit
+    m = max(int(math.floor((x_end - flat_end) / dx * (1.0 - 1e-9))), 1)
+    width = (x_end - flat_end) / m
+    for j in range(m):
+        x0 = flat_end + j * width
+        z = float(np.interp(x0 + 0.5 * width, xs, zs))
+        if depth - z >= dx:
+            b.add_fluid_box((x0, z), (x0 + width, depth), surface=depth)
     b.add_walls(polyline=[(-back, 0.0)] + [tuple(p) for p in bed] + [(x_end, wall_height)], side="right",
                 name="flume")
     motion = maker.add_to(b, depth=depth, wall_height=wall_height, x=0.0, name="paddle")
