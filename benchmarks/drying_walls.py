@@ -1,11 +1,15 @@
-"""Lone particles on a drying wall: the sloshing tank with and without ``floor_fluid_at_walls``.
+"""Lone particles on a drying wall: the sloshing tank with and without ``floor_fluid_at_walls``,
+and with the fluid-wall contact repulsion ``wall_contact``.
 
     python benchmarks/drying_walls.py --device cpu --dx 0.006 --omega 2,4,8 --out OUT.json
+    python benchmarks/drying_walls.py --device cpu --dx 0.006 --omega 2,4 --variants tension,contact=0.3 --out OUT.json
 
 For every spacing and roll frequency, runs ``ws.scenes.sloshing_tank(omega, dx)`` for ``--periods``
 roll periods (40 outputs per period, ``health="count"``) twice: the fluid's own pressure floored
 where it meets a wall (``floor_fluid_at_walls=True``, the default from 2026-12-16 to 2026-12-21)
-and not (``False``, the scheme before and the default again since these runs). Prints one table row per run: A1 and the phase lag alpha1 of eq. 17 (fitted after the
+and not (``False``, the scheme before and the default again since these runs); ``contact=K`` (or
+``contact`` for K = 1) is the tension variant with ``wall_contact=K`` (``contact=K@R`` also sets
+``wall_contact_distance=R``; 2026-12-22). Prints one table row per run: A1 and the phase lag alpha1 of eq. 17 (fitted after the
 first period), the failed outputs of each health check, the outputs with particles inside a wall's
 solid and the most such particles at one output. Writes the rows, the command, the device and the
 date as JSON to ``--out``. See docs/stability.md, "Lone particles on a drying wall".
@@ -30,9 +34,30 @@ VARIANTS = {"floored": True, "tension": False}
 """Table name of each value of ``floor_fluid_at_walls``."""
 
 
-def run_one(omega: float, dx: float, floor_fluid: bool, *, device: str, periods: float) -> dict:
+def variant_options(name: str) -> dict | None:
+    """The scene options of a variant name (``floored``, ``tension``, ``contact``, ``contact=K``,
+    ``contact=K@R``), or None for an unknown name."""
+    if name in VARIANTS:
+        return dict(floor_fluid_at_walls=VARIANTS[name])
+    if name == "contact" or name.startswith("contact="):
+        text = name.partition("=")[2] or "1"
+        k, _, r = text.partition("@")
+        try:
+            opts = dict(floor_fluid_at_walls=False, wall_contact=float(k))
+            if r:
+                opts["wall_contact_distance"] = float(r)
+        except ValueError:
+            return None
+        if not (math.isfinite(opts["wall_contact"]) and opts["wall_contact"] >= 0):
+            return None
+        return opts
+    return None
+
+
+def run_one(omega: float, dx: float, options: dict, *, device: str, periods: float) -> dict:
     """One sloshing run and its row."""
-    scene = ws.scenes.sloshing_tank(omega, dx, floor_fluid_at_walls=floor_fluid)
+    scene = ws.scenes.sloshing_tank(omega, dx, **options)
+    floor_fluid = options["floor_fluid_at_walls"]
     period = scene.params.period
     start = time.perf_counter()
     res = ws.run(scene, periods * period, device=device, output_dt=period / 40, health="count")
@@ -40,7 +65,9 @@ def run_one(omega: float, dx: float, floor_fluid: bool, *, device: str, periods:
     fit = fit_moment(res.times, res.series["moment"], omega, skip_periods=1.0, harmonics=1)
     in_wall = np.nan_to_num(res.series.get("particles_in_wall", np.zeros(len(res.times))))
     health = res.stats.get("health") or {}
-    return dict(omega=float(omega), dx=float(dx), floor_fluid_at_walls=bool(floor_fluid), periods=float(periods),
+    return dict(omega=float(omega), dx=float(dx), floor_fluid_at_walls=bool(floor_fluid),
+                wall_contact=float(scene.physics.wall_contact),
+                wall_contact_distance=float(scene.physics.wall_contact_distance), periods=float(periods),
                 outputs=int(len(res.times)), A1=float(fit.amplitude), phase_lag_deg=float(math.degrees(fit.phase_lag)),
                 residual=float(fit.relative_residual), failures=dict(health.get("failures", {})),
                 outputs_with_particles_in_wall=int(np.count_nonzero(in_wall > 0)),
@@ -67,13 +94,15 @@ def main(argv=None):
     ap.add_argument("--omega", type=floats, default=[2.0, 4.0, 8.0], help="roll frequencies (rad/s), comma list")
     ap.add_argument("--periods", type=float, default=5.0, help="roll periods per run (default 5, the paper's)")
     ap.add_argument("--variants", default="floored,tension",
-                    help="floored (floor_fluid_at_walls=True), tension (False), or both (default)")
+                    help="comma list of floored (floor_fluid_at_walls=True), tension (False), contact=K "
+                         "(tension with wall_contact=K; contact=K@R also wall_contact_distance=R) "
+                         "(default: floored,tension)")
     ap.add_argument("--out", required=True, help="JSON file of the rows")
     a = ap.parse_args(argv)
     names = [v.strip() for v in a.variants.split(",") if v.strip()]
-    bad = [v for v in names if v not in VARIANTS]
+    bad = [v for v in names if variant_options(v) is None]
     if bad or not names:
-        ap.error(f"--variants {a.variants!r}: give floored, tension or both")
+        ap.error(f"--variants {a.variants!r}: give floored, tension, contact=K (K >= 0) or several")
     if not a.periods > 1.0:
         ap.error(f"--periods {a.periods} must exceed the one period skipped by the fit")
     out_dir = os.path.dirname(os.path.abspath(a.out))
@@ -81,18 +110,18 @@ def main(argv=None):
     record = dict(command="python " + " ".join([os.path.relpath(__file__)] + sys.argv[1:] if argv is None else
                                                 [os.path.relpath(__file__)] + list(argv)),
                   date=datetime.date.today().isoformat(), device=a.device, warpsph=ws.__version__, rows=[])
-    head = (f"{'dx':>6} {'omega':>5} {'variant':>8} {'A1 N m':>7} {'alpha1':>7} {'in-wall outputs':>15} "
+    head = (f"{'dx':>6} {'omega':>5} {'variant':>12} {'A1 N m':>7} {'alpha1':>7} {'in-wall outputs':>15} "
             f"{'most in wall':>12} {'failed outputs by check':<40} {'s':>6}")
     print(head)
     for dx in a.dx:
         for w in a.omega:
             for name in names:
-                row = run_one(w, dx, VARIANTS[name], device=a.device, periods=a.periods)
+                row = run_one(w, dx, variant_options(name), device=a.device, periods=a.periods)
                 row["variant"] = name
                 record["rows"].append(row)
                 record["device"] = row["device"]
                 fails = ", ".join(f"{k} {v}" for k, v in sorted(row["failures"].items())) or "none"
-                print(f"{dx:6.3g} {w:5.3g} {name:>8} {row['A1']:7.3f} {row['phase_lag_deg']:7.1f} "
+                print(f"{dx:6.3g} {w:5.3g} {name:>12} {row['A1']:7.3f} {row['phase_lag_deg']:7.1f} "
                       f"{row['outputs_with_particles_in_wall']:15d} {row['most_particles_in_wall']:12d} "
                       f"{fails:<40} {row['wall_seconds']:6.0f}", flush=True)
                 with open(a.out, "w") as f:

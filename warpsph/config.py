@@ -76,6 +76,14 @@ class PhysicsOptions:
                                         "tank it did not remove the drying walls' crossed_wall failures and it let "
                                         "walls release particles at low density (docs/stability.md, 2026-12-21)",
                                         device=True, cli=False)
+    wall_contact: float = option(0.0, "1", "strength of a short-range fluid-wall contact repulsion, in units of "
+                                 "c0^2 / dx: a fluid particle within wall_contact_distance of a wall particle is "
+                                 "pushed away from it, K (1 - d / r0)^2 with K = wall_contact c0^2 / dx, and the wall "
+                                 "takes the opposite force (0: off, the scheme without it bit for bit; "
+                                 "docs/stability.md, 'A contact floor at the walls')", low=0.0, device=True, cli=False)
+    wall_contact_distance: float = option(0.75, "1", "range r0 of the wall contact repulsion over dx (a fluid "
+                                          "particle resting on a wall is about dx from the nearest wall particle)",
+                                          positive=True, high=2.0, cli=False)
 
     def __post_init__(self):
         check(self)

@@ -63,6 +63,24 @@ def pressure_at_wall(p: float, prm: FluidParams):
     return p
 
 
+@wp.func
+def wall_contact_acceleration(r: wp.vec3, dist: float, prm: FluidParams):
+    """Acceleration (m/s^2) of a fluid particle at r = x_fluid - x_wall from a wall particle by the
+    short-range contact repulsion: K (1 - dist / r0)^2 along r / dist within r0, zero beyond
+    (K = ``wall_contact_accel``, r0 = ``wall_contact_radius``). A fluid particle in its normal place
+    on a wall is about dx or more from the nearest wall particle, beyond r0 = 0.75 dx: only a
+    particle that comes anomalously close to a wall particle (one sunk into the first wall layer)
+    feels it. The wall particle takes minus the fluid particle's mass times this (``add_load`` in
+    :mod:`warpsph.sim.kernels.walls`), so Newton's third law holds to rounding; the force is
+    central, so it carries no net torque either (docs/stability.md, "Lone particles on a drying
+    wall")."""
+    acc = wp.vec3(0.0, 0.0, 0.0)
+    if dist < prm.wall_contact_radius:
+        q = 1.0 - dist / prm.wall_contact_radius
+        acc = (prm.wall_contact_accel * q * q / dist) * r
+    return acc
+
+
 @wp.struct
 class Pair:
     """Where particle b sits from particle a."""
@@ -143,6 +161,9 @@ def add_neighbour(me: Centre, j: int, particles: Particles, rates: FluidRates, p
         p_me = pressure_at_wall(me.p, prm)
     out.a = s.a + mj * pair_acceleration(g.r, g.dist, g.grad_w, me.v, vj, vj_viscous, me.rho, rho_j, p_me,
                                          particles.p[j], prm)
+    if prm.wall_contact > 0.0:
+        if particles.kind[j] != FLUID:
+            out.a = out.a + wall_contact_acceleration(g.r, g.dist, prm)
     out.diffusion = s.diffusion
     if prm.delta > 0.0 and particles.kind[j] == FLUID:
         # Fourtakas et al. (2019): diffuse only the non-hydrostatic part of the density

@@ -18,7 +18,7 @@ away through the equation of state.
 import warp as wp
 
 from .fluid import (TWO_SIDED_MODULE, WallSides, behind, pair_acceleration, pair_geometry, pressure_at_wall,
-                    two_sided_struct)
+                    two_sided_struct, wall_contact_acceleration)
 from .neighbours import Centre, Particles, centre, lane_sum, neighbour_pass
 from .params import DT, FLUID, FluidParams, density_from_pressure, pressure_from_density
 from .smoothing import kernel_value
@@ -157,7 +157,11 @@ def add_load(me: Centre, j: int, particles: Particles, force: wp.array(dtype=wp.
         return f
     acc = pair_acceleration(g.r, g.dist, g.grad_w, particles.v[j], me.v, particles.wall_viscous_v[me.item],
                             particles.rho[j], me.rho, pressure_at_wall(particles.p[j], prm), me.p, prm)
-    return f - (particles.mass[j] * me.mass) * acc
+    out = f - (particles.mass[j] * me.mass) * acc
+    if prm.wall_contact > 0.0:
+        # the contact repulsion's reaction: minus the fluid particle's mass times its acceleration
+        out = out - particles.mass[j] * wall_contact_acceleration(g.r, g.dist, prm)
+    return out
 
 
 @wp.func
