@@ -43,16 +43,19 @@ def main(argv=None):
                    "--out file's name with .npz)")
     p.add_argument("--record-scale", type=float, default=None, help="factor on the paddle record (default: the "
                    "experiment's, +1 for ciemito, -1 for hadzic: warpsph.cases.waves.experiments.HADZIC_SIGN)")
-    for key, typ in (("kernel", str), ("h-factor", float), ("alpha", float), ("delta", float), ("c0", float)):
+    p.add_argument("--health", choices=("stop", "count", "off"), default="stop", help="health checks (count: the "
+                   "run goes on and the JSON lists each check's failed outputs)")
+    for key, typ in (("kernel", str), ("h-factor", float), ("alpha", float), ("delta", float), ("c0", float),
+                     ("wall-contact", float)):
         p.add_argument(f"--{key}", type=typ, default=None, help="physics option (default: the wave scenes' scheme, warpsph.cases.waves.scheme)")
     a = p.parse_args(argv)
-    physics = {k: getattr(a, k.replace("-", "_")) for k in ("kernel", "h_factor", "alpha", "delta", "c0")
+    physics = {k: getattr(a, k.replace("-", "_")) for k in ("kernel", "h_factor", "alpha", "delta", "c0", "wall_contact")
                if getattr(a, k) is not None}
     setup = SETUPS[a.experiment]
     scale = {} if a.record_scale is None else dict(record_scale=a.record_scale)
     scene = setup["scene"](a.dx, **scale, **physics)
     t_end = setup["t_end"] if a.t_end is None else a.t_end
-    res = run(scene, t_end=t_end, output_dt=0.01, device=a.device)
+    res = run(scene, t_end=t_end, output_dt=0.01, device=a.device, health=a.health)
     rows = []
     for gauge, (t0, t1) in setup["windows"].items():
         t1 = min(t1, t_end)
@@ -63,9 +66,11 @@ def main(argv=None):
         rows.append(dict(r, window=(t0, t1)))
     out = dict(experiment=a.experiment, dx=a.dx, physics=physics, c0=scene.c0, h=scene.h, fluid=scene.n_fluid,
                steps=res.stats["steps"], wall_s=res.stats["wall_seconds"], device=res.stats["device"], t_end=t_end,
-               record_scale=a.record_scale, gauges=rows)
+               record_scale=a.record_scale, gauges=rows, health=a.health,
+               health_failures=res.stats["health"].get("failures", {}))
     print(f"{a.experiment}: dx {a.dx} m, {scene.n_fluid} fluid particles, {res.stats['steps']} steps, "
-          f"{res.stats['wall_seconds']:.1f} s on {res.stats['device']}; physics {physics or 'default'}")
+          f"{res.stats['wall_seconds']:.1f} s on {res.stats['device']}; physics {physics or 'default'}; health "
+          f"failures {res.stats['health'].get('failures') or 'none'}")
     print("gauge   x (m)   window      height ratio  rms ratio  lag (s)  phase (deg)  rms error")
     for r in rows:
         print(f"{r['gauge']:6s} {r['x']:6.2f}  {r['window'][0]:4.1f}..{r['window'][1]:4.1f}  "
