@@ -43,6 +43,8 @@ def main(argv=None):
                    "--out file's name with .npz)")
     p.add_argument("--record-scale", type=float, default=None, help="factor on the paddle record (default: the "
                    "experiment's, +1 for ciemito, -1 for hadzic: warpsph.cases.waves.experiments.HADZIC_SIGN)")
+    p.add_argument("--depth", type=float, default=None, help="still-water depth (m; default the experiment's, "
+                   "0.31 ciemito, 0.40 hadzic): to test the phase's sensitivity to it")
     p.add_argument("--health", choices=("stop", "count", "off"), default="stop", help="health checks (count: the "
                    "run goes on and the JSON lists each check's failed outputs)")
     for key, typ in (("kernel", str), ("h-factor", float), ("alpha", float), ("delta", float), ("c0", float),
@@ -53,7 +55,10 @@ def main(argv=None):
                if getattr(a, k) is not None}
     setup = SETUPS[a.experiment]
     scale = {} if a.record_scale is None else dict(record_scale=a.record_scale)
-    scene = setup["scene"](a.dx, **scale, **physics)
+    if a.depth is not None and a.experiment != "ciemito":
+        p.error("--depth is for --experiment ciemito (the Hadzic flume's depth is fixed by its beach and box)")
+    depth = {} if a.depth is None else dict(depth=a.depth)
+    scene = setup["scene"](a.dx, **scale, **depth, **physics)
     t_end = setup["t_end"] if a.t_end is None else a.t_end
     res = run(scene, t_end=t_end, output_dt=0.01, device=a.device, health=a.health)
     rows = []
@@ -66,7 +71,7 @@ def main(argv=None):
         rows.append(dict(r, window=(t0, t1)))
     out = dict(experiment=a.experiment, dx=a.dx, physics=physics, c0=scene.c0, h=scene.h, fluid=scene.n_fluid,
                steps=res.stats["steps"], wall_s=res.stats["wall_seconds"], device=res.stats["device"], t_end=t_end,
-               record_scale=a.record_scale, gauges=rows, health=a.health,
+               record_scale=a.record_scale, depth=scene.params.depth, gauges=rows, health=a.health,
                health_failures=res.stats["health"].get("failures", {}))
     print(f"{a.experiment}: dx {a.dx} m, {scene.n_fluid} fluid particles, {res.stats['steps']} steps, "
           f"{res.stats['wall_seconds']:.1f} s on {res.stats['device']}; physics {physics or 'default'}; health "
