@@ -20,7 +20,7 @@ if [ "${SMOKE:-0}" = 1 ]; then
   SHIP="--dx 0.04 --thicken-walls --cases 1 --Hs 0.5 --t-end 0.02 --output-dt 0.01 --batch 1"
   SW="--dx 0.01 --omega 8:10:1 --periods 2 --batch 2 --budget-s 60"; DW="--dx 0.01 --omega 8 --periods 1"
 else
-  DXF1=0.01; DXF2=0.005; DXS=0.02,0.01,0.005; DXE="0.01 0.005"; TEF=""; TES="--t-end 10"; TEE=""
+  DXF1=0.01; DXF2=0.005; DXS=0.02,0.01,0.005; DXE="${DXE:-0.01 0.005}"; TEF=""; TES="--t-end 10"; TEE=""
   SO="--dx 0.01 --period 1.5"; Q=""; ST=""
   SHIP="--dx 0.02 --t-end 20 --batch 12"
   SW="--dx 0.002 --batch 10 --budget-s 280"; DW="--dx 0.002 --omega 1,3.75 --periods 3"
