@@ -72,9 +72,9 @@ def test_batched_ships_split_with_their_own_capsize_and_compartments():
              ws.scenes.ballast_ship(case=2, H=0.25, dx=0.04, thicken_walls=True)]
     kw = dict(output_dt=0.025, dt=4e-4, device="cpu", progress=False)
     both = combine(ships)
-    # each member its damping zone, the second its flap, each hull its two-sided walls (2 layers at
+    # each member its damping zone, the second its flap (the wave flumes' WaveMaker), each hull its two-sided walls (2 layers at
     # this dx); one component moves both hulls
-    assert sorted(c.factory for c in both.components) == ["DampingZone", "DampingZone", "PrescribedRotation",
+    assert sorted(c.factory for c in both.components) == ["DampingZone", "DampingZone", "DrivenRotation",
                                                           "RigidBodies", "TwoSidedWalls", "TwoSidedWalls"]
     hulls = next(c for c in both.components if c.factory == "RigidBodies").kwargs["bodies"]
     assert [b["name"] for b in hulls] == ["s0/hull", "s1/hull"]
