@@ -22,6 +22,7 @@ import json
 
 import numpy as np
 
+from warpsph.cases.commands import add_health
 from warpsph.cases.waves.experiments import ciemito_flume, compare, hadzic_flume, measured
 from warpsph.runtime.run import run
 
@@ -45,8 +46,7 @@ def main(argv=None):
                    "experiment's, +1 for ciemito, -1 for hadzic: warpsph.cases.waves.experiments.HADZIC_SIGN)")
     p.add_argument("--depth", type=float, default=None, help="still-water depth (m; default the experiment's, "
                    "0.31 ciemito, 0.40 hadzic): to test the phase's sensitivity to it")
-    p.add_argument("--health", choices=("stop", "count", "off"), default="stop", help="health checks (count: the "
-                   "run goes on and the JSON lists each check's failed outputs)")
+    add_health(p, default="stop", count_note="and go on (the JSON's health_failures)")
     for key, typ in (("kernel", str), ("h-factor", float), ("alpha", float), ("delta", float), ("c0", float),
                      ("wall-contact", float)):
         p.add_argument(f"--{key}", type=typ, default=None, help="physics option (default: the wave scenes' scheme, warpsph.cases.waves.scheme)")

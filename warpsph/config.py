@@ -81,7 +81,7 @@ class PhysicsOptions:
                                  "pushed away from it, K (1 - d / r0)^2 with K = wall_contact c0^2 / dx, and the wall "
                                  "takes the opposite force (0: off, the scheme without it bit for bit; "
                                  "docs/stability.md, 'A contact floor at the walls'; 0.01 removed the sloshing tank's drying-wall "
-                                 "failures on the CPU)", low=0.0, device=True)
+                                 "failures on the CPU)", low=0.0)
     wall_contact_distance: float = option(0.75, "1", "range r0 of the wall contact repulsion over dx (a fluid "
                                           "particle resting on a wall is about dx from the nearest wall particle)",
                                           positive=True, high=2.0, cli=False)

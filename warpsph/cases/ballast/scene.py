@@ -26,7 +26,7 @@ import numpy as np
 
 from ...analysis.polygons import box, level_for_area
 from ...features.damping.spec import damping_zone
-from ...features.moving_walls.paddle import WaveMaker
+from ...features.moving_walls.paddle import WaveMaker, lay_paddle
 from ...scene import Scene, SceneBuilder, geometry
 from ..params import CaseParams
 from .analysis import Hydrostatics, hydrostatics, righting_lever
@@ -139,11 +139,9 @@ def _flume(b: SceneBuilder, p: ShipSpec, hull_box=None, *, sea_where=None, flap_
         motion = maker.add_to(b, depth=depth, wall_height=height, x=0.0, name="flap")
         described = f"{maker.kind}: {motion.source}"
     else:
-        hinge = float(p.flap.hinge_height) if maker is None or maker.kind == "flap" else 0.0
-        if hinge > 0:
-            # a flap hinged above the floor: the wall below its hinge stays put
-            b.add_walls(polyline=[(0.0, 0.0), (0.0, hinge)], side="left", name="flap_base")
-        b.add_walls(polyline=[(0.0, hinge), (0.0, height)], side="left", name="flap")
+        # calm water: the same paddle walls, at rest
+        hinge = float(p.flap.hinge_height if maker is None else maker.hinge_height)
+        lay_paddle(b, hinge_height=hinge, wall_height=height, x=0.0, name="flap")
         described = ""
     b.add_component(damping_zone(L - tank.damping_length, L, beta_max=tank.damping_rate, name="beach"))
     return described

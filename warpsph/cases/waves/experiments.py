@@ -73,8 +73,8 @@ def _bed_flume(dx, maker: WaveMaker, *, depth: float, bed, wall_height: float, g
     xs, zs = np.array(bed, dtype=float).T
     x_end = float(xs[-1])
 
-    # the water over the flat bed is one lattice box; over the slope each lattice column is a box of
-    # its own from the bed up, its rows fitted to the column's depth, so that its first particle sits
+    # the water over the flat bed is one lattice box; over the slope each column (dx or a little wider)
+    # is a box of its own from the bed up, its rows fitted to the column's depth, so that its first particle sits
     # half a row off the bed as over a flat one. A staircase cut of one lattice left the first row
     # 0.55 to 1.44 dx off the beach (median 0.95): the rows fell into the gaps at the start and
     # compressed the water by 3.1 % at the beach at t = 0.05 s (Hadzic, dx = 0.02 m)

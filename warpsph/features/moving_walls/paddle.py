@@ -154,18 +154,26 @@ class WaveMaker:
         self.check(depth, wall_height, g=g)
         motion = self.motion(depth, g=g)
         if self.kind == "piston":
-            builder.add_walls(polyline=[(x, 0.0), (x, wall_height)], side="left", name=name)
+            lay_paddle(builder, hinge_height=0.0, wall_height=wall_height, x=x, name=name)
             builder.add_component(driven_translation(name, motion, direction=(1.0, 0.0), name=name))
             return motion
         l = self.hinge_height
-        if l > 0:
-            builder.add_walls(polyline=[(x, 0.0), (x, l)], side="left", name=name + "_base")
-        builder.add_walls(polyline=[(x, max(l, 0.0)), (x, wall_height)], side="left", name=name)
+        lay_paddle(builder, hinge_height=l, wall_height=wall_height, x=x, name=name)
         # the kernel's angle is counter-clockwise (so is the series NAME.angle); the flap's, into the
         # water, is clockwise
         flipped = _negated(motion)
         builder.add_component(driven_rotation(name, flipped, pivot=(x, l), name=name))
         return motion
+
+
+def lay_paddle(builder, *, hinge_height: float, wall_height: float, x: float = 0.0, name: str = "paddle") -> None:
+    """The paddle's wall particles at rest: its wet face at ``x`` (m, water on its right) from the bed,
+    or from a hinge ``hinge_height`` (m) above it, to ``wall_height`` (m), group ``name``; below a hinge
+    above the bed the fixed wall ``name + "_base"``. What :meth:`WaveMaker.add_to` lays; a flume whose
+    paddle stands still (a ship's tank in calm water) lays the same walls."""
+    if hinge_height > 0:
+        builder.add_walls(polyline=[(x, 0.0), (x, hinge_height)], side="left", name=name + "_base")
+    builder.add_walls(polyline=[(x, max(hinge_height, 0.0)), (x, wall_height)], side="left", name=name)
 
 
 def flap(*, period=None, height=None, stroke=None, amplitude=None, hinge_height=0.0, ramp_time=None,

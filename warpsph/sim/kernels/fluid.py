@@ -161,7 +161,7 @@ def add_neighbour(me: Centre, j: int, particles: Particles, rates: FluidRates, p
         p_me = pressure_at_wall(me.p, prm)
     out.a = s.a + mj * pair_acceleration(g.r, g.dist, g.grad_w, me.v, vj, vj_viscous, me.rho, rho_j, p_me,
                                          particles.p[j], prm)
-    if prm.wall_contact > 0.0:
+    if prm.wall_contact_accel > 0.0:
         if particles.kind[j] != FLUID:
             out.a = out.a + wall_contact_acceleration(g.r, g.dist, prm)
     out.diffusion = s.diffusion

@@ -49,10 +49,9 @@ class FluidParams:
     floor_fluid_at_walls: wp.bool
     """Whether the fluid's own pressure is floored at ``wall_pressure_floor`` where it meets a wall (the
     fluid-wall pair terms and the walls' extrapolation), so that no tension acts across a wall."""
-    wall_contact: float
-    """Strength of the fluid-wall contact repulsion in units of c0^2 / dx (0: off)."""
     wall_contact_accel: float
-    """K = wall_contact c0^2 / dx (m/s^2), the contact acceleration of a fluid particle at distance 0."""
+    """K = wall_contact c0^2 / dx (m/s^2), the contact acceleration of a fluid particle at distance 0
+    (0: no contact repulsion)."""
     wall_contact_radius: float
     """r0 = wall_contact_distance dx (m), the range of the contact repulsion."""
 

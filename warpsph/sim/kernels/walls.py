@@ -158,7 +158,7 @@ def add_load(me: Centre, j: int, particles: Particles, force: wp.array(dtype=wp.
     acc = pair_acceleration(g.r, g.dist, g.grad_w, particles.v[j], me.v, particles.wall_viscous_v[me.item],
                             particles.rho[j], me.rho, pressure_at_wall(particles.p[j], prm), me.p, prm)
     out = f - (particles.mass[j] * me.mass) * acc
-    if prm.wall_contact > 0.0:
+    if prm.wall_contact_accel > 0.0:
         # the contact repulsion's reaction: minus the fluid particle's mass times its acceleration
         out = out - particles.mass[j] * wall_contact_acceleration(g.r, g.dist, prm)
     return out
