@@ -42,6 +42,21 @@ def _print_row(prefix, r):
           f"varpi {r.get('second_omega', math.nan):6.2f}  {r['device']} {r.get('error', '')}", flush=True)
 
 
+def parse_physics(text: str) -> dict:
+    """``"floor_fluid_at_walls=False,wall_contact=0.01"`` as scene keywords (numbers, True/False)."""
+    out = {}
+    for item in (t.strip() for t in text.split(",")):
+        if not item:
+            continue
+        key, sep, value = item.partition("=")
+        if not sep or not key.strip():
+            raise SystemExit(f"--physics {text!r}: give KEY=VALUE pairs, e.g. wall_contact=0.01")
+        value = value.strip()
+        out[key.strip()] = {"True": True, "False": False, "None": None}.get(value, None) if value in (
+            "True", "False", "None") else float(value)
+    return out
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--device", default="cuda:0")
@@ -58,10 +73,14 @@ def main(argv=None):
                    help="sweep frequencies batched this many to a launch (warpsph.runtime.batch; 0: one run at a time)")
     p.add_argument("--budget-s", type=float, default=290.0, help="wall-time budget of the whole script (s)")
     p.add_argument("--skip", default="", help="comma list of stages to leave out: timing,convergence,sweep")
+    p.add_argument("--physics", default="",
+                   help="scene options of every run, KEY=VALUE comma list, e.g. "
+                        "floor_fluid_at_walls=False,wall_contact=0.01 (warpsph.scenes.sloshing_tank's keywords)")
     p.add_argument("--tiled", choices=["auto", "on", "off"], default="auto",
                    help="neighbour passes: the solver's choice (default), tiled, or a thread per particle")
     a = p.parse_args(argv)
     tuning = None if a.tiled == "auto" else {"tiled": a.tiled == "on"}
+    scene_kwargs = parse_physics(a.physics)
     os.makedirs(a.out, exist_ok=True)
     series_dir = os.path.join(a.out, "series")
     os.makedirs(series_dir, exist_ok=True)
@@ -71,7 +90,8 @@ def main(argv=None):
 
     def one(omega, dx, tag):
         path = os.path.join(series_dir, f"{tag}_omega{omega:g}_dx{dx:g}.csv")
-        r = sweeps.run_sloshing(omega, dx, a.device, periods=a.periods, series_csv=path, tuning=tuning)
+        r = sweeps.run_sloshing(omega, dx, a.device, periods=a.periods, series_csv=path, tuning=tuning,
+                                scene_kwargs=scene_kwargs)
         runs[(omega, dx)] = r
         return r
 
@@ -119,7 +139,8 @@ def main(argv=None):
                                      csv=os.path.join(a.out, "sweep.csv"),
                                      series_dir=os.path.join(series_dir, "sweep"), executor=executor,
                                      time_budget=left, batch=a.batch or False,
-                                     echo=lambda row: _print_row("sweep ", row), tuning=tuning)
+                                     echo=lambda row: _print_row("sweep ", row), tuning=tuning,
+                                     scene_kwargs=scene_kwargs)
             finally:
                 if executor:
                     executor.shutdown(wait=True, cancel_futures=True)
@@ -127,7 +148,7 @@ def main(argv=None):
             for r in sw.runs:
                 runs.setdefault((r.row["omega"], a.dx), r)
             figs = sw.plot(a.out, prefix="sweep", fit_omegas=[1.0, 8.0]) if sw.runs else []
-            print(json.dumps({"sweep_runs": len(sw.runs), "sweep_skipped": sw.skipped, "sweep_wall_seconds": sweep_wall,
+            print(json.dumps({"physics": a.physics, "sweep_runs": len(sw.runs), "sweep_skipped": sw.skipped, "sweep_wall_seconds": sweep_wall,
                               "workers": a.workers, "batch": a.batch, "natural_omega": sw.natural_omega, "figures": figs}), flush=True)
 
     # the convergence table, from the runs above

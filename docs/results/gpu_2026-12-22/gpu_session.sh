@@ -5,10 +5,12 @@
 #                               for the ship's flume), the standing wave at dx 0.02, 0.01, 0.005,
 #                               CIEMito and Hadzic at dx 0.01, 0.005 (0.04 to 0.02: the CPU), Madsen's paddle at kh 0.64
 #   bash gpu_session.sh b OUT   issue 16 item 6: the stress table at the full profile
-#   bash gpu_session.sh c OUT   issue 14 item 4: the 12 ships of the deep flume at dx 0.02, 20 s, one batch
+#   bash gpu_session.sh c OUT   issue 14 item 4: the 12 ships of the deep flume at dx 0.02, 20 s, batches of
+#                               SHIP_BATCH (4) until SHIP_BUDGET (380 s), progress in the log
 #                               (SHIP_SCHEME: physics flags for the ships, default the package's)
-#   bash gpu_session.sh d OUT   issue 16: the paper's sloshing sweep at dx 0.002 after the reorder fix;
-#                               the drying walls at dx 0.002 (VARIANTS)
+#   bash gpu_session.sh d OUT   issue 16: the paper's sloshing sweep at dx 0.002 after the reorder fix,
+#                               with the walls' contact floor (SWEEP_PHYSICS); the drying walls at
+#                               dx 0.002, omega 2, 4, 8 (VARIANTS, e.g. floored,contact=0.01: A1's change)
 # The commands run from the repository root (benchmarks/session.sh); OUT gets results_<part>.tgz.
 # SMOKE=1 runs the commands at tiny sizes on the CPU.
 part=${1:?"part: a, b, c or d"}
@@ -18,12 +20,12 @@ if [ "${SMOKE:-0}" = 1 ]; then
   DXF1=0.05; DXF2=0.05; DXS=0.05; DXE="0.05"; TEF="--t-end 0.3"; TES="--t-end 0.3"; TEE="--t-end 0.3"
   SO="--dx 0.05 --t-end 0.3"; Q=--quick; ST="--only fixed_dt"
   SHIP="--dx 0.04 --thicken-walls --cases 1 --Hs 0.5 --t-end 0.02 --output-dt 0.01 --batch 1"
-  SW="--dx 0.01 --omega 8:10:1 --periods 2 --batch 2 --budget-s 60"; DW="--dx 0.01 --omega 8 --periods 1"
+  SW="--dx 0.01 --omega 8:10:1 --periods 2 --batch 2 --budget-s 60"; DW="--dx 0.01 --omega 8 --periods 2"
 else
   DXF1=0.01; DXF2=0.005; DXS=0.02,0.01,0.005; DXE="${DXE:-0.01 0.005}"; TEF=""; TES="--t-end 10"; TEE=""
   SO="--dx 0.01 --period 1.5"; Q=""; ST=""
-  SHIP="--dx 0.02 --t-end 20 --batch 12"
-  SW="--dx 0.002 --batch 10 --budget-s 280"; DW="--dx 0.002 --omega 1,3.75 --periods 3"
+  SHIP="--dx 0.02 --t-end 20 --batch ${SHIP_BATCH:-4} --time-budget ${SHIP_BUDGET:-380}"
+  SW="--dx 0.002 --batch 10 --budget-s 280"; DW="--dx 0.002 --omega 2,4,8 --periods 5"
 fi
 if [ "$part" = a ]; then
   stage flume_paper_$DXF1 120 python3 benchmarks/waves_decay.py --device "$dev" --case flume-paper --dx $DXF1 $TEF \
@@ -43,11 +45,12 @@ if [ "$part" = a ]; then
 elif [ "$part" = b ]; then
   stage stability 540 python3 benchmarks/stability.py --device "$dev" $Q $ST --out "$out/res/stability_gpu"
 elif [ "$part" = c ]; then
-  stage deep_0.02 540 python3 -m warpsph ballast-sweep --flume deep $SHIP --health count ${SHIP_SCHEME:-} \
+  stage deep_0.02 480 python3 -m warpsph ballast-sweep --flume deep $SHIP --health count ${SHIP_SCHEME:-} \
     --device "$dev" --out "$out/res/deep_0.02"
 elif [ "$part" = d ]; then
+  # the sweep with the walls' contact floor (issue 16 item 3), unless SWEEP_PHYSICS says otherwise
   stage sloshing_sweep 300 python3 benchmarks/sloshing_gpu.py --device "$dev" $SW --skip timing,convergence \
-    --out "$out/res/sloshing_sweep"
+    --physics "${SWEEP_PHYSICS-floor_fluid_at_walls=False,wall_contact=0.01}" --out "$out/res/sloshing_sweep"
   if [ -n "${VARIANTS:-}" ]; then
     stage drying_walls 250 python3 benchmarks/drying_walls.py --device "$dev" $DW --variants "$VARIANTS" \
       --out "$out/res/drying_walls_dx0.002.json"
