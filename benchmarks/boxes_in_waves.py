@@ -51,7 +51,8 @@ def main(argv=None):
     p.add_argument("--health", choices=("stop", "count"), default="stop",
                    help="stop at the first health failure (default) or count them (result.stats['health'])")
     p.add_argument("--out", default=None, help="JSON file of the rows (and .npz series beside it)")
-    for key, typ in (("kernel", str), ("h-factor", float), ("alpha", float), ("delta", float), ("c0", float)):
+    for key, typ in (("kernel", str), ("h-factor", float), ("alpha", float), ("delta", float), ("c0", float),
+                     ("wall-contact", float)):
         p.add_argument(f"--{key}", type=typ, default=None, help="physics option (default: the scene's)")
     p.add_argument("--plot", default=None, help="draw --series over the records into this PNG (no run)")
     p.add_argument("--series", default=None, help="comma list of .npz files this tool wrote, for --plot")
@@ -63,7 +64,7 @@ def main(argv=None):
         return
     if a.out and not a.out.endswith(".json"):
         p.error(f"--out {a.out}: give a .json file name")
-    physics = {k: getattr(a, k) for k in ("kernel", "h_factor", "alpha", "delta", "c0") if getattr(a, k) is not None}
+    physics = {k: getattr(a, k) for k in ("kernel", "h_factor", "alpha", "delta", "c0", "wall_contact") if getattr(a, k) is not None}
     setup = SETUPS[a.experiment]
     t_end = setup["t_end"] if a.t_end is None else a.t_end
     scenes = [(dx, setup["scene"](dx, **physics)) for dx in a.dx]  # every scene checked before the first run
