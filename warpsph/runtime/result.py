@@ -40,6 +40,13 @@ def failed_outputs(stats: dict) -> int:
     return int(sum(((stats.get("health") or {}).get("failures") or {}).values()))
 
 
+def failures_by_check(stats: dict) -> str:
+    """The failed outputs of a run by check, ``"crossed_wall:25 density:3"`` ("" for none): what a
+    table's ``health_failures`` is made of."""
+    failures = (stats.get("health") or {}).get("failures") or {}
+    return " ".join(f"{k}:{int(v)}" for k, v in sorted(failures.items()) if v)
+
+
 def scene_order(solver) -> np.ndarray:
     """Memory index of each scene particle (n,), int64: the fluid may have been sorted by grid cell
     (:mod:`warpsph.sim.reorder`, ``solver.fluid_ids`` holds each slot's scene index); walls keep

@@ -24,7 +24,7 @@ import numpy as np
 
 from ...io.paths import per_run_paths
 from ...parallel import is_warpsph_executor, run_futures, run_sweep
-from ...runtime.result import failed_outputs
+from ...runtime.result import failed_outputs, failures_by_check
 from ...runtime.run import run
 from .batched import run_batched_ships
 from .flume import run_flume  # noqa: F401 (named by warpsph.sweeps)
@@ -33,7 +33,8 @@ from .plots import plot_flume, plot_heel_check, plot_righting_levers, plot_roll,
 from .scene import ballast_ship
 
 COLUMNS = ["case", "H", "max_roll_deg", "capsized_at", "final_roll_deg", "max_heave", "max_sway", "fluid_particles",
-           "wall_particles", "steps", "wall_seconds", "steps_per_second", "device", "dx", "t_end", "health_failures"]
+           "wall_particles", "steps", "wall_seconds", "steps_per_second", "device", "dx", "t_end", "health_failures",
+           "health_checks"]
 
 
 @dataclass
@@ -68,7 +69,7 @@ class BallastRun:
                 "steps": s.get("steps"), "wall_seconds": wall,
                 "steps_per_second": (s.get("steps", 0) / wall) if wall > 0 else float("nan"),
                 "device": s.get("device"), "dx": s.get("dx"), "t_end": float(self.times[-1]),
-                "health_failures": failed_outputs(s)}
+                "health_failures": failed_outputs(s), "health_checks": failures_by_check(s)}
 
 
 class _Snapshots:

@@ -24,7 +24,7 @@ from ...errors import SimulationError
 from ...io.csv import write_series
 from ...io.paths import per_run_paths
 from ...runtime import batch
-from ...runtime.result import failed_outputs
+from ...runtime.result import failed_outputs, failures_by_check
 from ...runtime.run import run
 from .plots import plot_moment_fit, plot_sloshing_sweep
 from .scene import natural_frequency, sloshing_tank
@@ -32,9 +32,10 @@ from .scene import natural_frequency, sloshing_tank
 COLUMNS = ["omega", "omega_over_natural", "dx", "periods", "fluid_particles", "particles", "steps",
            "wall_seconds", "device", "c0", "amplitude_1", "phase_lag_1", "relative_residual_1",
            "amplitude_2", "phase_lag_2", "second_amplitude", "second_omega", "second_phase",
-           "relative_residual_2", "max_density_error", "health_failures", "error"]
+           "relative_residual_2", "max_density_error", "health_failures", "health_checks", "error"]
 """Columns of the sloshing sweep table (SI units, angles in rad, amplitudes in N m for the tank's
-width; ``*_1`` from eq. 17, ``*_2`` and ``second_*`` from eq. 18)."""
+width; ``*_1`` from eq. 17, ``*_2`` and ``second_*`` from eq. 18; ``health_checks`` the failed outputs by
+check, e.g. ``"crossed_wall:25"``)."""
 
 
 def parse_omegas(text: str) -> np.ndarray:
@@ -97,7 +98,7 @@ class SloshingSweep:
         out = {}
         for k in COLUMNS:
             vals = [r.row.get(k, np.nan) for r in self.runs]
-            out[k] = np.array(vals, dtype=object if k in ("device", "error") else float)
+            out[k] = np.array(vals, dtype=object if k in ("device", "health_checks", "error") else float)
         return out
 
     def run_at(self, omega: float) -> SloshingRun:
@@ -212,7 +213,7 @@ def _row(scene, res, dx: float, periods: float, *, device: str, max_density_erro
             "periods": float(periods), "fluid_particles": scene.n_fluid, "particles": scene.n_particles,
             "steps": res.stats["steps"], "wall_seconds": res.stats["wall_seconds"], "device": device, "c0": scene.c0,
             "max_density_error": max_density_error,
-            "health_failures": failed_outputs(res.stats), "error": error}
+            "health_failures": failed_outputs(res.stats), "health_checks": failures_by_check(res.stats), "error": error}
 
 
 def _fits(res, omega: float, skip_periods: float):
