@@ -4,7 +4,7 @@
 #                               (the wave scenes' scheme; Wendland C2 at h = 1.5 dx too, the candidate
 #                               for the ship's flume), the standing wave at dx 0.02, 0.01, 0.005,
 #                               CIEMito and Hadzic at dx 0.01, 0.005 (0.04 to 0.02: the CPU), Madsen's paddle at kh 0.64
-#   bash gpu_session.sh b OUT   issue 16 item 6: the stress table at the full profile
+#   bash gpu_session.sh b OUT   issue 16 item 6: the stress table at the full profile (STAB_ONLY: its groups, e.g. bodies)
 #   bash gpu_session.sh c OUT   issue 14 item 4: the 12 ships of the deep flume at dx 0.02, 20 s, batches of
 #                               SHIP_BATCH (4) until SHIP_BUDGET (380 s), progress in the log
 #                               (SHIP_SCHEME: physics flags for the ships, default the package's)
@@ -23,7 +23,7 @@ if [ "${SMOKE:-0}" = 1 ]; then
   SW="--dx 0.01 --omega 8:10:1 --periods 2 --batch 2 --budget-s 60"; DW="--dx 0.01 --omega 8 --periods 2"
 else
   DXF1=0.01; DXF2=0.005; DXS=0.02,0.01,0.005; DXE="${DXE:-0.01 0.005}"; TEF=""; TES="--t-end 10"; TEE=""
-  SO="--dx 0.01 --period 1.5"; Q=""; ST=""
+  SO="--dx 0.01 --period 1.5"; Q=""; ST="${STAB_ONLY:+--only $STAB_ONLY}"
   SHIP="--dx 0.02 --t-end 20 --batch ${SHIP_BATCH:-4} --time-budget ${SHIP_BUDGET:-380}"
   SW="--dx 0.002 --batch 10 --budget-s 280"; DW="--dx 0.002 --omega 2,4,8 --periods 5"
 fi
@@ -43,7 +43,7 @@ if [ "$part" = a ]; then
   stage standing 60 python3 benchmarks/waves_decay.py --device "$dev" --dx $DXS $TES \
     --variants wendland_h2.0_alpha0 --out "$out/res/standing.json"
 elif [ "$part" = b ]; then
-  stage stability 540 python3 benchmarks/stability.py --device "$dev" $Q $ST --out "$out/res/stability_gpu"
+  stage stability ${STAB_LIMIT:-540} python3 benchmarks/stability.py --device "$dev" $Q $ST --out "$out/res/stability_gpu"
 elif [ "$part" = c ]; then
   stage deep_0.02 480 python3 -m warpsph ballast-sweep --flume deep $SHIP --health count ${SHIP_SCHEME:-} \
     --device "$dev" --out "$out/res/deep_0.02"
