@@ -64,7 +64,8 @@ def main(argv=None):
         return
     if a.out and not a.out.endswith(".json"):
         p.error(f"--out {a.out}: give a .json file name")
-    physics = {k: getattr(a, k) for k in ("kernel", "h_factor", "alpha", "delta", "c0", "wall_contact") if getattr(a, k) is not None}
+    physics = {k: getattr(a, k) for k in ("kernel", "h_factor", "alpha", "delta", "c0", "wall_contact")
+               if getattr(a, k) is not None}
     setup = SETUPS[a.experiment]
     t_end = setup["t_end"] if a.t_end is None else a.t_end
     scenes = [(dx, setup["scene"](dx, **physics)) for dx in a.dx]  # every scene checked before the first run

@@ -148,7 +148,8 @@ def main(argv=None):
             for r in sw.runs:
                 runs.setdefault((r.row["omega"], a.dx), r)
             figs = sw.plot(a.out, prefix="sweep", fit_omegas=[1.0, 8.0]) if sw.runs else []
-            print(json.dumps({"physics": a.physics, "sweep_runs": len(sw.runs), "sweep_skipped": sw.skipped, "sweep_wall_seconds": sweep_wall,
+            print(json.dumps({"physics": a.physics,
+                              "sweep_runs": len(sw.runs), "sweep_skipped": sw.skipped, "sweep_wall_seconds": sweep_wall,
                               "workers": a.workers, "batch": a.batch, "natural_omega": sw.natural_omega, "figures": figs}), flush=True)
 
     # the convergence table, from the runs above

@@ -147,6 +147,9 @@ def test_batched_ballast_sweep_counts_or_keeps_the_series_of_failed_members(tmp_
     for r in counted.runs:
         assert r.row["t_end"] == pytest.approx(0.05)
         assert r.row["health_failures"] >= 1 and r.stats["health"]["failures"].get("density", 0) >= 1
+        # the table names the checks that failed and how often, and they add up to the total
+        checks = dict(item.split(":") for item in r.row["health_checks"].split())
+        assert int(checks["density"]) >= 1 and sum(map(int, checks.values())) == r.row["health_failures"]
     stopped = ws.sweeps.ballast([1, 2], [0.4], batch=2, series_dir=str(tmp_path), **kw)
     assert stopped.runs == [] and sorted((f.task["case"], f.task["H"]) for f in stopped.failures) == [(1, 0.4), (2, 0.4)]
     for c in (1, 2):
