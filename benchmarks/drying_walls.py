@@ -9,7 +9,8 @@ roll periods (40 outputs per period, ``health="count"``) twice: the fluid's own 
 where it meets a wall (``floor_fluid_at_walls=True``, the default from 2026-12-16 to 2026-12-21)
 and not (``False``, the scheme before and the default again since these runs); ``contact=K`` (or
 ``contact`` for K = 1) is the tension variant with ``wall_contact=K`` (``contact=K@R`` also sets
-``wall_contact_distance=R``; 2026-12-22). Prints one table row per run: A1 and the phase lag alpha1 of eq. 17 (fitted after the
+``wall_contact_distance=R``; 2026-12-22). "floored" and "tension" run without the contact floor
+(``wall_contact=0``), "contact=0.01" is the tank's default since 2026-12-22. Prints one table row per run: A1 and the phase lag alpha1 of eq. 17 (fitted after the
 first period), the failed outputs of each health check, the outputs with particles inside a wall's
 solid and the most such particles at one output. Writes the rows, the command, the device and the
 date as JSON to ``--out``. See docs/stability.md, "Lone particles on a drying wall".
@@ -38,7 +39,8 @@ def variant_options(name: str) -> dict | None:
     """The scene options of a variant name (``floored``, ``tension``, ``contact``, ``contact=K``,
     ``contact=K@R``), or None for an unknown name."""
     if name in VARIANTS:
-        return dict(floor_fluid_at_walls=VARIANTS[name])
+        # no contact floor: the tank's own default is wall_contact = 0.01 since 2026-12-22
+        return dict(floor_fluid_at_walls=VARIANTS[name], wall_contact=0.0)
     if name == "contact" or name.startswith("contact="):
         text = name.partition("=")[2] or "1"
         k, _, r = text.partition("@")

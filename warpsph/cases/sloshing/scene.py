@@ -44,6 +44,8 @@ class SloshingTankParams(CaseParams):
     """Magnitude of gravity the natural frequency was computed with (m/s^2)."""
     wall_pressure_floor: float | None
     """Smallest wall pressure of the Adami extrapolation (Pa); None: none."""
+    wall_contact: float = 0.0
+    """Strength of the fluid-wall contact floor (units of c0^2 / dx; 0: off)."""
 
 
 def natural_frequency(length: float, depth: float, *, mode: int = 1, gravity: float = 9.81) -> float:
@@ -60,7 +62,7 @@ def natural_frequency(length: float, depth: float, *, mode: int = 1, gravity: fl
 def sloshing_tank(omega: float, dx: float = 0.002, *, amplitude: float = math.radians(6.0),
                   length: float = 0.64, height: float = 0.14, width: float = 0.252, fill: float = 0.03,
                   axis_below: float = 0.10, ramp_time: float = 0.0, wave_speed_factor: float = 2.0,
-                  wall_pressure_floor: float | None = 0.0, **physics) -> Scene:
+                  wall_pressure_floor: float | None = 0.0, wall_contact: float = 0.01, **physics) -> Scene:
     """A tank ``length`` x ``height`` (m) holding water ``fill`` deep, rolling as
     theta = ``amplitude`` sin(``omega`` t) (rad, rad/s) about an axis ``axis_below`` (m) below the
     middle of its bottom. Gravity stays vertical in the lab frame.
@@ -87,6 +89,13 @@ def sloshing_tank(omega: float, dx: float = 0.002, *, amplitude: float = math.ra
     fluid's pressure (r_wf points up, against g), so beside a splash at near-zero pressure the lid
     turns negative and pulls the splash into its wall layers; floored at 0 the walls only push
     (docs/validation/sloshing.md). ``None``: the plain extrapolation.
+
+    ``wall_contact`` (default 0.01, the tank's own default since 2026-12-22; the physics option's
+    default elsewhere is 0): the fluid-wall contact floor of :class:`warpsph.config.Physics`. Single
+    particles on the dry high end of the bottom otherwise sink into its wall layers (the sweep's
+    crossed_wall failures); at 0.01 none does at dx = 0.006 over the paper's 37 frequencies, with A1
+    within the run-to-run spread (docs/stability.md, "A contact floor at the walls"). 0: the scheme
+    before it, bit for bit.
 
     ``scene.params`` is a :class:`SloshingTankParams`.
     """
@@ -115,7 +124,10 @@ def sloshing_tank(omega: float, dx: float = 0.002, *, amplitude: float = math.ra
     r_max = max(math.hypot(0.5 * length, axis_below + height), math.hypot(0.5 * length, axis_below))
     if physics.get("c0") is None and physics.get("v_max") is None:
         physics["v_max"] = abs(omega * amplitude) * r_max + wave_speed_factor * math.sqrt(g * fill)
-    b = SceneBuilder(dim=2, dx=dx, wall_pressure_floor=wall_pressure_floor, **physics)
+    if not (isinstance(wall_contact, (int, float)) and math.isfinite(wall_contact) and wall_contact >= 0):
+        raise ValueError(f"wall_contact={wall_contact!r} must be a finite strength >= 0 (0: off)")
+    b = SceneBuilder(dim=2, dx=dx, wall_pressure_floor=wall_pressure_floor, wall_contact=float(wall_contact),
+                     **physics)
     b.add_fluid_box((0.0, 0.0), (length, fill))
     b.add_walls(box=((0.0, 0.0), (length, height)), name="tank")
     b.add_component(prescribed_rotation("tank", pivot=pivot, amplitude=amplitude, omega=omega,
@@ -129,7 +141,8 @@ def sloshing_tank(omega: float, dx: float = 0.002, *, amplitude: float = math.ra
         omega=float(omega), amplitude=float(amplitude), period=2.0 * math.pi / omega, length=float(length),
         height=float(height), width=float(width), fill=float(fill), axis_below=float(axis_below),
         pivot=(float(pivot[0]), float(pivot[1])), ramp_time=float(ramp_time),
-        natural_omega=natural_frequency(length, fill, gravity=g), gravity=g, wall_pressure_floor=wall_pressure_floor)
+        natural_omega=natural_frequency(length, fill, gravity=g), gravity=g, wall_pressure_floor=wall_pressure_floor,
+        wall_contact=float(wall_contact))
     scene = b.build()
     # the domain box (hash grid, lost-particle check) must hold the tank over its whole roll, not
     # only at theta = 0: the walls' bounds over angles up to the amplitude, on both sides
