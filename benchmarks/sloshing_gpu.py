@@ -31,6 +31,7 @@ from concurrent.futures import ProcessPoolExecutor
 import numpy as np
 
 from warpsph import sweeps
+from warpsph.config import add_physics_arguments, physics_from_args
 from warpsph.cases.sloshing.study import COLUMNS
 
 
@@ -40,21 +41,6 @@ def _print_row(prefix, r):
           f"A1 {r.get('amplitude_1', math.nan):8.4f} N m  alpha1 {math.degrees(r.get('phase_lag_1', math.nan)):7.1f} deg  "
           f"A2 {r.get('amplitude_2', math.nan):8.4f}  B {r.get('second_amplitude', math.nan):8.4f}  "
           f"varpi {r.get('second_omega', math.nan):6.2f}  {r['device']} {r.get('error', '')}", flush=True)
-
-
-def parse_physics(text: str) -> dict:
-    """``"floor_fluid_at_walls=False,wall_contact=0.01"`` as scene keywords (numbers, True/False)."""
-    out = {}
-    for item in (t.strip() for t in text.split(",")):
-        if not item:
-            continue
-        key, sep, value = item.partition("=")
-        if not sep or not key.strip():
-            raise SystemExit(f"--physics {text!r}: give KEY=VALUE pairs, e.g. wall_contact=0.01")
-        value = value.strip()
-        out[key.strip()] = {"True": True, "False": False, "None": None}.get(value, None) if value in (
-            "True", "False", "None") else float(value)
-    return out
 
 
 def main(argv=None):
@@ -73,14 +59,12 @@ def main(argv=None):
                    help="sweep frequencies batched this many to a launch (warpsph.runtime.batch; 0: one run at a time)")
     p.add_argument("--budget-s", type=float, default=290.0, help="wall-time budget of the whole script (s)")
     p.add_argument("--skip", default="", help="comma list of stages to leave out: timing,convergence,sweep")
-    p.add_argument("--physics", default="",
-                   help="scene options of every run, KEY=VALUE comma list, e.g. "
-                        "floor_fluid_at_walls=False,wall_contact=0.01 (warpsph.scenes.sloshing_tank's keywords)")
     p.add_argument("--tiled", choices=["auto", "on", "off"], default="auto",
                    help="neighbour passes: the solver's choice (default), tiled, or a thread per particle")
+    add_physics_arguments(p)  # the package's physics flags (--wall-contact, --delta...): the tank's defaults unless given
     a = p.parse_args(argv)
     tuning = None if a.tiled == "auto" else {"tiled": a.tiled == "on"}
-    scene_kwargs = parse_physics(a.physics)
+    scene_kwargs = physics_from_args(a)
     os.makedirs(a.out, exist_ok=True)
     series_dir = os.path.join(a.out, "series")
     os.makedirs(series_dir, exist_ok=True)
@@ -148,7 +132,7 @@ def main(argv=None):
             for r in sw.runs:
                 runs.setdefault((r.row["omega"], a.dx), r)
             figs = sw.plot(a.out, prefix="sweep", fit_omegas=[1.0, 8.0]) if sw.runs else []
-            print(json.dumps({"physics": a.physics,
+            print(json.dumps({"physics": scene_kwargs,
                               "sweep_runs": len(sw.runs), "sweep_skipped": sw.skipped, "sweep_wall_seconds": sweep_wall,
                               "workers": a.workers, "batch": a.batch, "natural_omega": sw.natural_omega, "figures": figs}), flush=True)
 

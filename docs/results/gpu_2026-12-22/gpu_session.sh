@@ -9,7 +9,7 @@
 #                               SHIP_BATCH (4) until SHIP_BUDGET (380 s), progress in the log
 #                               (SHIP_SCHEME: physics flags for the ships, default the package's)
 #   bash gpu_session.sh d OUT   issue 16: the paper's sloshing sweep at dx 0.002 after the reorder fix,
-#                               with the walls' contact floor (SWEEP_PHYSICS; SWEEP_OMEGA: e.g. 1:5:0.25, the
+#                               with the tank's contact floor (SWEEP_PHYSICS: physics flags, e.g. "--wall-contact 0"; SWEEP_OMEGA: e.g. 1:5:0.25, the
 #                               frequencies that failed at dx 0.002 on 2026-12-13); the drying walls at
 #                               dx 0.002, omega 2, 4, 8 (VARIANTS, e.g. floored,contact=0.01: A1's change)
 # The commands run from the repository root (benchmarks/session.sh); OUT gets results_<part>.tgz.
@@ -49,9 +49,9 @@ elif [ "$part" = c ]; then
   stage deep_0.02 480 python3 -m warpsph ballast-sweep --flume deep $SHIP --health count ${SHIP_SCHEME:-} \
     --device "$dev" --out "$out/res/deep_0.02"
 elif [ "$part" = d ]; then
-  # the sweep with the walls' contact floor (issue 16 item 3), unless SWEEP_PHYSICS says otherwise
+  # the sweep with the tank's defaults (its contact floor, issue 16 item 3); SWEEP_PHYSICS: physics flags
   stage sloshing_sweep 300 python3 benchmarks/sloshing_gpu.py --device "$dev" $SW ${SWEEP_OMEGA:+--omega $SWEEP_OMEGA} --skip timing,convergence \
-    --physics "${SWEEP_PHYSICS-floor_fluid_at_walls=False,wall_contact=0.01}" --out "$out/res/sloshing_sweep"
+    ${SWEEP_PHYSICS:-} --out "$out/res/sloshing_sweep"
   if [ -n "${VARIANTS:-}" ]; then
     stage drying_walls 250 python3 benchmarks/drying_walls.py --device "$dev" $DW --variants "$VARIANTS" \
       --out "$out/res/drying_walls_dx0.002.json"

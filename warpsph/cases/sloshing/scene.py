@@ -44,8 +44,6 @@ class SloshingTankParams(CaseParams):
     """Magnitude of gravity the natural frequency was computed with (m/s^2)."""
     wall_pressure_floor: float | None
     """Smallest wall pressure of the Adami extrapolation (Pa); None: none."""
-    wall_contact: float = 0.0
-    """Strength of the fluid-wall contact floor (units of c0^2 / dx; 0: off)."""
 
 
 def natural_frequency(length: float, depth: float, *, mode: int = 1, gravity: float = 9.81) -> float:
@@ -124,10 +122,7 @@ def sloshing_tank(omega: float, dx: float = 0.002, *, amplitude: float = math.ra
     r_max = max(math.hypot(0.5 * length, axis_below + height), math.hypot(0.5 * length, axis_below))
     if physics.get("c0") is None and physics.get("v_max") is None:
         physics["v_max"] = abs(omega * amplitude) * r_max + wave_speed_factor * math.sqrt(g * fill)
-    if not (isinstance(wall_contact, (int, float)) and math.isfinite(wall_contact) and wall_contact >= 0):
-        raise ValueError(f"wall_contact={wall_contact!r} must be a finite strength >= 0 (0: off)")
-    b = SceneBuilder(dim=2, dx=dx, wall_pressure_floor=wall_pressure_floor, wall_contact=float(wall_contact),
-                     **physics)
+    b = SceneBuilder(dim=2, dx=dx, wall_pressure_floor=wall_pressure_floor, wall_contact=wall_contact, **physics)
     b.add_fluid_box((0.0, 0.0), (length, fill))
     b.add_walls(box=((0.0, 0.0), (length, height)), name="tank")
     b.add_component(prescribed_rotation("tank", pivot=pivot, amplitude=amplitude, omega=omega,
@@ -141,8 +136,7 @@ def sloshing_tank(omega: float, dx: float = 0.002, *, amplitude: float = math.ra
         omega=float(omega), amplitude=float(amplitude), period=2.0 * math.pi / omega, length=float(length),
         height=float(height), width=float(width), fill=float(fill), axis_below=float(axis_below),
         pivot=(float(pivot[0]), float(pivot[1])), ramp_time=float(ramp_time),
-        natural_omega=natural_frequency(length, fill, gravity=g), gravity=g, wall_pressure_floor=wall_pressure_floor,
-        wall_contact=float(wall_contact))
+        natural_omega=natural_frequency(length, fill, gravity=g), gravity=g, wall_pressure_floor=wall_pressure_floor)
     scene = b.build()
     # the domain box (hash grid, lost-particle check) must hold the tank over its whole roll, not
     # only at theta = 0: the walls' bounds over angles up to the amplitude, on both sides
