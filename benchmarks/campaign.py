@@ -120,6 +120,22 @@ def issue25(root: str) -> list[Job]:
                          "--progress", "--out", f"{root}/{slosh}"],
                         f"{slosh}/runs/sweep_omega{_g(w)}_dx0.002.json", 12,
                         note="the tank's defaults (wall_contact 0.01); 12 min at omega 4, longer periods cost more"))
+    # item 7 in the tank itself: the first sloshing mode of the paper's tank at rest, free, with each scheme
+    # (benchmarks/waves_decay.py --case anti-roll), and the forced sweep around resonance with the wave scheme
+    for variant in ("base", "wendland_h2.0_alpha0"):
+        for dx, est in ((0.006, 1), (0.004, 4), (0.002, 20)):
+            jobs.append(Job(f"tank_scheme_decay_{variant}_dx{_g(dx)}", "anti_roll_decay",
+                            [PY, "benchmarks/waves_decay.py", "--case", "anti-roll", "--dx", _g(dx), "--variants",
+                             variant, "--device", "cpu", "--out", f"{root}/anti_roll_decay"],
+                            f"anti_roll_decay/anti_roll_{variant}_dx{_g(dx)}.json", est))
+    wave_sweep = "sloshing_wave_scheme_dx0.004"
+    for w in (2.0, 3.0, 3.5, 3.75, 4.0, 4.25, 4.5, 5.0, 6.0, 8.0):
+        jobs.append(Job(f"tank_scheme_sweep_omega{_g(w)}_dx0.004", wave_sweep,
+                        [PY, "benchmarks/sloshing_gpu.py", "--device", "cpu", "--dx", "0.004", "--omega", _g(w),
+                         "--periods", "5", "--skip", "timing,convergence", "--budget-s", "1e9", "--no-figures",
+                         "--progress", "--out", f"{root}/{wave_sweep}"] + wave_scheme[:-2],
+                        f"{wave_sweep}/runs/sweep_omega{_g(w)}_dx0.004.json", 2,
+                        note="the wave scenes' scheme on the tank (its other defaults kept)"))
     for dx, Hs, est in ((0.02, (0.25, 0.375, 0.5, 0.625), 22), (0.014, (0.5, 0.625), 61)):
         study = f"ship_deep_dx{_g(dx)}"
         for H in Hs:
@@ -139,7 +155,14 @@ ISSUE25_FIRST = [
     # dx 0.02 rows (the GPU ran all 12 at dx 0.02 on 2026-12-22)
     "ren_dx0.02", "ren_dx0.014", "ren_dx0.01", "hadzic_dx0.0125", "spheric10_dx0.005", "spheric9_water_dx0.01",
     "spheric9_water_dx0.01_wc0.01", "spheric10_dx0.008_wendland_h2_a0", "spheric9_water_dx0.01_wendland_h2_a0",
-    "ren_contact0.01_dx0.02", "sloshing_omega4_dx0.002", "spheric10_dx0.0035", "spheric9_water_dx0.007", "sloshing_omega2_dx0.002",
+    "ren_contact0.01_dx0.02", "sloshing_omega4_dx0.002", "spheric10_dx0.0035", "spheric9_water_dx0.007",
+    # item 7's tank runs (started 2026-12-25 beside the two running jobs, by a second driver: --only tank_scheme)
+    "tank_scheme_decay_base_dx0.006", "tank_scheme_decay_wendland_h2.0_alpha0_dx0.006",
+    "tank_scheme_decay_base_dx0.004", "tank_scheme_decay_wendland_h2.0_alpha0_dx0.004",
+    "tank_scheme_sweep_omega4_dx0.004", "tank_scheme_sweep_omega3.5_dx0.004", "tank_scheme_sweep_omega3.75_dx0.004",
+    "tank_scheme_sweep_omega4.25_dx0.004", "tank_scheme_sweep_omega2_dx0.004", "tank_scheme_sweep_omega8_dx0.004",
+    "tank_scheme_decay_base_dx0.002", "tank_scheme_decay_wendland_h2.0_alpha0_dx0.002",
+    "sloshing_omega2_dx0.002",
     "sloshing_omega8_dx0.002", "spheric9_oil_dx0.01", "spheric9_glycerin_dx0.01", "hadzic_dx0.008",
     "spheric9_water_dx0.005", "ship_deep_case2_H0.5_dx0.014", "ship_deep_case2_H0.625_dx0.014",
     "ship_deep_case1_H0.625_dx0.014", "spheric9_oil_dx0.007", "spheric9_glycerin_dx0.007",

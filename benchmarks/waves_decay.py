@@ -30,11 +30,13 @@ import json
 import math
 import sys
 import time
+from pathlib import Path
 
 import numpy as np
 
 from warpsph.cases.waves.standing import decay, standing_wave_tank
 from warpsph.errors import SimulationError
+from warpsph.runtime.provenance import provenance, read_result, write_result
 from warpsph.runtime.run import run
 
 PACKAGE_SCHEME = dict(kernel="cubic_spline", h_factor=1.3, alpha=0.01)
@@ -146,16 +148,50 @@ def velocity_noise(res, prm) -> float:
     return float(np.sum(resid**2) / max(np.sum(b**2), 1e-300))
 
 
-def run_variant(name: str, dx: float, *, device: str, t_end: float, period: float = 1.0) -> dict:
+def anti_roll_tank_physics(dx: float) -> dict:
+    """The physics the sloshing tank (:func:`warpsph.cases.sloshing.scene.sloshing_tank`) runs with at its
+    natural frequency, spelled out: the package's scheme, the tank's speed of sound (its c0 at
+    omega_n), its wall pressure floor and contact floor."""
+    from warpsph.cases.sloshing.scene import natural_frequency, sloshing_tank
+
+    omega_n = natural_frequency(ANTI_ROLL["length"], ANTI_ROLL["depth"])
+    scene = sloshing_tank(omega_n, dx, length=ANTI_ROLL["length"], height=ANTI_ROLL["wall_height"],
+                          fill=ANTI_ROLL["depth"])
+    return dict(PACKAGE_SCHEME, c0=float(scene.c0), wall_pressure_floor=scene.params.wall_pressure_floor,
+                fluid_wall_repulsion=float(scene.physics.fluid_wall_repulsion))
+
+
+ANTI_ROLL = dict(period=None, length=0.64, depth=0.03, wall_height=0.14, amplitude=0.003)
+"""``--case anti-roll``: the paper's anti-roll tank at rest (64 cm long, 3 cm of water, 14 cm high), its
+first sloshing mode started at a = 3 mm (a / h = 0.1; linear period 2.37 s). Shallow (kh = 0.15): the
+Stokes layer on the bed dominates the laminar rate (0.019 1/s), and at this amplitude the mode also
+passes energy to its harmonics (Ursell number a L^2 / h^3 = 46), which is physics, not loss: the
+mode's decay is an upper bound on the scheme's dissipation, the same for both schemes."""
+
+
+def run_variant(name: str, dx: float, *, device: str, t_end: float | None, case: str = "standing") -> dict:
+    """One standing-wave run of variant ``name``: ``case`` "standing" (the deep tank of
+    ``warpsph standing-wave``, c0 = 30 m/s, the base scheme) or "anti-roll" (:data:`ANTI_ROLL`, the
+    sloshing tank's own physics, :func:`anti_roll_tank_physics`). ``t_end`` None: 3 s for the deep tank,
+    four periods for the anti-roll tank."""
     physics, run_opts = VARIANTS[name]
-    kw = {**BASE, **physics}
-    tank = standing_wave_tank(dx, period=period, **kw)
+    if case == "anti-roll":
+        geometry = {k: v for k, v in ANTI_ROLL.items()}
+        kw = {**anti_roll_tank_physics(dx), **physics}
+    else:
+        geometry = dict(period=1.0)
+        kw = {**BASE, **physics}
+    tank = standing_wave_tank(dx, **geometry, **kw)
     L = tank.params.length
+    period = 2.0 * math.pi / tank.params.omega
+    if t_end is None:
+        t_end = 4.0 * period if case == "anti-roll" else 3.0
     probes = tank.params.probes + tuple((j + 0.5) * L / MODAL_PROBES for j in range(MODAL_PROBES))
-    scene = standing_wave_tank(dx, period=period, probes=probes, **kw)
+    scene = standing_wave_tank(dx, probes=probes, **geometry, **kw)
     prm = scene.params
-    row = dict(variant=name, dx=dx, physics=kw, run=run_opts, fluid=scene.n_fluid, h=scene.h, c0=scene.c0,
-               layers=prm.depth / dx, device=device, t_end=t_end)
+    row = dict(case=case, variant=name, dx=dx, physics=kw, run=run_opts, fluid=scene.n_fluid, h=scene.h,
+               c0=scene.c0, layers=prm.depth / dx, device=device, t_end=t_end, length=L, depth=prm.depth,
+               amplitude=prm.amplitude, omega_linear=prm.omega)
     t0 = time.perf_counter()
     try:
         res = run(scene, t_end=t_end, output_dt=period / 40.0, device=device, **run_opts)
@@ -173,7 +209,11 @@ def run_variant(name: str, dx: float, *, device: str, t_end: float, period: floa
     row.update(gamma=fit["gamma"], gamma_probes=[r["gamma"] for r in fit["probes"].values()],
                omega_error=fit["omega"] / prm.omega - 1.0, gamma_E=energy_decay(res.times, res.series, period=period),
                laminar=prm.laminar_rate, steps=res.stats["steps"], wall_s=res.stats["wall_seconds"],
-               device_name=res.stats["device"])
+               device_name=res.stats["device"], health=res.stats.get("health"))
+    if case == "anti-roll":
+        # the first mode's amplitude over time, for a later look at the decay's shape (a few hundred samples)
+        row.update(series=dict(t=[float(v) for v in res.times], a1=[float(v) for v in modes[1]],
+                               a2=[float(v) for v in modes[2]]), provenance=res.provenance)
     return row
 
 
@@ -220,13 +260,15 @@ def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--dx", default="0.04", help="comma list of particle spacings (m)")
     p.add_argument("--variants", default="base,alpha0", help="comma list of VARIANTS names, or 'all'")
-    p.add_argument("--t-end", type=float, default=3.0, help="run length (s, default 3: three periods; a flume's "
-                   "own default when 3)")
+    p.add_argument("--t-end", type=float, default=None, help="run length (s; default 3 s for the standing wave, "
+                   "four periods for the anti-roll tank, a flume's own)")
     p.add_argument("--device", default="cpu")
-    p.add_argument("--out", default=None, help="JSON file of the rows")
+    p.add_argument("--out", default=None, help="JSON file of the rows; with --case anti-roll a folder, one result "
+                   "file (with provenance) per run, anti_roll_<variant>_dx<dx>.json, the runs already there skipped")
     p.add_argument("--list", action="store_true", help="print the variants and exit")
-    p.add_argument("--case", default="standing", choices=["standing", "flume-paper", "flume-coarse"],
-                   help="standing wave (default) or a progressive wave along a flume (FLUMES)")
+    p.add_argument("--case", default="standing", choices=["standing", "anti-roll", "flume-paper", "flume-coarse"],
+                   help="standing wave in the deep tank (default), the paper's anti-roll tank at rest (ANTI_ROLL), "
+                   "or a progressive wave along a flume (FLUMES)")
     a = p.parse_args(argv)
     if a.list:
         for k, (ph, ro) in VARIANTS.items():
@@ -237,12 +279,12 @@ def main(argv=None):
         if n not in VARIANTS:
             sys.exit(f"unknown variant {n!r}; --list shows them")
     rows = []
-    if a.case != "standing":
+    if a.case.startswith("flume-"):
         flume = a.case.split("-")[1]
         print(f"{'variant':24s} {'dx':>6s} {'fluid':>6s}  H/H_linear per probe   dlnH/dx  steps  wall s", flush=True)
         for dx in (float(v) for v in a.dx.split(",")):
             for n in names:
-                r = run_flume(flume, n, dx, device=a.device, t_end=None if a.t_end == 3.0 else a.t_end)
+                r = run_flume(flume, n, dx, device=a.device, t_end=a.t_end)
                 rows.append(r)
                 if "failed" in r:
                     print(f"{n:24s} {dx:6.3f} {r['fluid']:6d}  failed: {r['failed'][:60]}", flush=True)
@@ -256,9 +298,18 @@ def main(argv=None):
         return
     print(f"{'variant':24s} {'dx':>6s} {'fluid':>6s} {'gamma':>7s} {'g_mode1':>7s} {'gamma_E':>7s} {'w err':>7s} "
           f"{'a2/a1':>6s} {'noise':>6s} {'steps':>6s} {'wall s':>7s}", flush=True)
+    if a.t_end is not None and a.t_end <= 0:
+        p.error(f"--t-end {a.t_end} must be positive (s)")
     for dx in (float(v) for v in a.dx.split(",")):
         for n in names:
-            r = run_variant(n, dx, device=a.device, t_end=a.t_end)
+            path = Path(a.out) / f"anti_roll_{n}_dx{dx:g}.json" if a.case == "anti-roll" and a.out else None
+            if path is not None and read_result(path) is not None:
+                print(f"{n:24s} {dx:6.3f} done already: {path}", flush=True)
+                continue
+            r = run_variant(n, dx, device=a.device, t_end=a.t_end, case=a.case)
+            if path is not None:
+                prov = r.pop("provenance", None) or provenance(device=a.device, command=sys.argv)
+                write_result(path, r, provenance=prov)
             rows.append(r)
             if "failed" in r:
                 print(f"{n:24s} {dx:6.3f} {r['fluid']:6d}  failed: {r['failed'][:60]}", flush=True)
@@ -267,7 +318,7 @@ def main(argv=None):
                 print(f"{n:24s} {dx:6.3f} {r['fluid']:6d} {r['gamma']:7.3f} {r['gamma_mode1']:7.3f} "
                       f"{r['gamma_E']:7.3f} {100 * r['omega_error']:+6.1f}% {m[2] / m[1]:6.3f} "
                       f"{r['noise_ke_fraction']:6.3f} {r['steps']:6d} {r['wall_s']:7.1f}", flush=True)
-            if a.out:
+            if a.out and a.case != "anti-roll":
                 with open(a.out, "w") as f:
                     json.dump(rows, f, indent=1)
 

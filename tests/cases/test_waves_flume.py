@@ -130,6 +130,25 @@ def test_standing_wave_tank_starts_with_the_linear_potential_flow():
     assert 1e-3 < p.laminar_rate < 4e-3
 
 
+def test_a_standing_wave_tank_of_a_given_length_is_the_sloshing_tanks_first_mode():
+    # the paper's anti-roll tank at rest (64 cm, 3 cm of water): its first mode's frequency is the one
+    # the sloshing study calls natural (2.65 rad/s), and the laminar rate that of the formula at that length
+    from warpsph.analysis.waves import standing_wave_damping
+    from warpsph.cases.sloshing.scene import natural_frequency
+    from warpsph.cases.waves.standing import standing_wave_tank
+
+    scene = standing_wave_tank(0.006, period=None, length=0.64, depth=0.03, amplitude=0.003, wall_height=0.14)
+    p = scene.params
+    assert p.length == 0.64 and p.k == pytest.approx(math.pi / 0.64)
+    assert p.omega == pytest.approx(natural_frequency(0.64, 0.03), rel=1e-12)
+    assert p.laminar_rate == pytest.approx(standing_wave_damping(0.64, 0.03, nu=1e-6), rel=1e-9)
+    assert scene.wall_x[:, 1].max() > 0.14 - 1e-9  # the walls stand as high as asked
+    with pytest.raises(ValueError, match="not both"):
+        standing_wave_tank(0.006, period=1.0, length=0.64)
+    with pytest.raises(ValueError, match="wall_height"):
+        standing_wave_tank(0.006, period=None, length=0.64, depth=0.03, amplitude=0.003, wall_height=0.031)
+
+
 @pytest.mark.parametrize("dx", [0.02, 0.04])
 def test_the_experiments_flumes_fill_their_depth_from_the_bed(dx):
     # the lattice's rows fit the depth (0.31 m at dx = 0.02 m: 16 rows of 0.019375 m), so the first

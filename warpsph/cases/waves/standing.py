@@ -46,24 +46,45 @@ class StandingWaveParams(CaseParams):
     """x of the elevation probes ``eta_X`` (m)."""
 
 
-def standing_wave_tank(dx: float = 0.02, *, period: float = 1.0, depth: float = 0.5, amplitude: float = 0.023,
-                       mode: int = 1, probes: tuple | None = None, **physics) -> Scene:
-    """The tank of the module docstring, ``mode`` half wavelengths of the wave of ``period`` (s) long.
+def standing_wave_tank(dx: float = 0.02, *, period: float | None = 1.0, depth: float = 0.5,
+                       amplitude: float = 0.023, mode: int = 1, length: float | None = None,
+                       wall_height: float | None = None, probes: tuple | None = None, **physics) -> Scene:
+    """The tank of the module docstring, ``mode`` half wavelengths of the wave of ``period`` (s) long,
+    or, with ``length`` (m) given (and ``period=None``), a tank that long and its own mode's period:
+    ``standing_wave_tank(dx, period=None, length=0.64, depth=0.03, amplitude=0.003)`` is the first
+    sloshing mode of the paper's anti-roll tank at rest.
 
+    ``wall_height`` (m): the side walls' height above the bed (default twice the depth).
     ``probes``: x (m) of the elevation probes (default L/8 and 7L/8, where cos(k x) = +-0.92 for
     mode 1). ``physics`` goes to :class:`warpsph.SceneBuilder` over the wave scenes' scheme
     (:data:`warpsph.cases.waves.scheme.WAVE_SCHEME`; c0 defaults to 10 sqrt(g h) as in
     :func:`warpsph.cases.waves.scene.wave_flume`).
     """
+    if (period is None) == (length is None):
+        raise ValueError(f"give the wave's period (s) or the tank's length (m), not both: period={period}, "
+                         f"length={length}")
+    for name, val in (("period", period), ("length", length), ("depth", depth), ("wall_height", wall_height)):
+        if val is not None and not (isinstance(val, (int, float)) and math.isfinite(val) and val > 0):
+            raise ValueError(f"{name}={val!r} must be positive (s for the period, m for the lengths)")
+    if not (isinstance(mode, int) and mode >= 1):
+        raise ValueError(f"mode={mode!r} must be a whole number of half wavelengths, 1 or more")
+    wall_height = 2.0 * depth if wall_height is None else float(wall_height)
+    if wall_height <= depth + abs(amplitude):
+        raise ValueError(f"wall_height={wall_height} m must stand above the wave's crest, depth + amplitude = "
+                         f"{depth + abs(amplitude):g} m")
     physics = wave_physics(physics)
     g = float(physics.get("gravity", 9.81))
-    k = wavenumber(2 * math.pi / period, depth, g)
-    length = mode * math.pi / k
+    if length is None:
+        k = wavenumber(2 * math.pi / period, depth, g)
+        length = mode * math.pi / k
+    else:
+        length = float(length)
+        k = mode * math.pi / length
     if physics.get("c0") is None and physics.get("v_max") is None:
         physics["v_max"] = math.sqrt(g * depth)
     b = SceneBuilder(dim=2, dx=dx, **physics)
     b.add_fluid_box((0.0, 0.0), (length, depth))
-    b.add_walls(box=((0.0, 0.0), (length, 2.0 * depth)), name="tank")
+    b.add_walls(box=((0.0, 0.0), (length, wall_height)), name="tank")
     probes = tuple(float(p) for p in (probes or (length / 8, 7 * length / 8)))
     for p in probes:
         b.add_elevation_probe(f"eta_{p:.4g}", p)
