@@ -854,6 +854,305 @@ def _sloshing_cpu_check(*sources):
                "change 0.004 -> 0.002"], rows)
 
 
+# ---------------------------------------------------------------------------------- README.md: convergence summary
+
+RESOLUTIONS_WANTED = 3   # issue 25: each case's error at three or more resolutions
+S9_LIQUIDS = ("water", "oil", "glycerin")   # the campaign's liquids (benchmarks/campaign.py, plan issue25)
+
+
+def _physics_of(d: dict):
+    """A result's physics options: its own ``physics`` (a dict, or the boxes' words "the scene's default"),
+    else its run's (SPHERIC 9's per-run files)."""
+    return d["physics"] if "physics" in d else (d.get("run") or {}).get("physics")
+
+
+def _is_default(d: dict) -> bool:
+    """Whether a result ran the case's defaults (no physics option set)."""
+    physics = _physics_of(d)
+    return not (isinstance(physics, dict) and physics)
+
+
+def _defaults_only(sources: tuple[str, ...]) -> tuple[str, ...]:
+    """The runs of ``sources`` made with the case's defaults (not the variants with ``physics`` set)."""
+    return tuple(s for s in sources if _is_default(read_json(s)))
+
+
+def _dx_of(d: dict) -> float:
+    """A run's dx (m), whichever tool wrote it."""
+    if "dx" in d:
+        return float(d["dx"])
+    if "run" in d:
+        return float(d["run"]["dx"])
+    return float(_box_runs(d)[0]["dx"])
+
+
+def _finest(sources, keep=lambda d: True) -> str:
+    """The source of the smallest dx among ``sources`` whose record ``keep`` accepts."""
+    found = [(_dx_of(d), s) for s in sources for d in [read_json(s)] if keep(d)]
+    if not found:
+        raise ValueError(f"no run among {sources}")
+    return min(found, key=lambda x: x[0])[1]
+
+
+S10_DEFAULTS = _defaults_only(S10_CAMPAIGN)
+S9_DEFAULTS = _defaults_only(S9_CAMPAIGN)
+BOX_DEFAULTS = _defaults_only(BOX_CAMPAIGN)
+
+
+def _ship_campaign_files() -> tuple[str, ...]:
+    """The campaign's deep-flume ship runs (``ship_deep_dx<DX>/runs/case<C>_H<H>.json``), coarse to fine."""
+    def key(path: Path):
+        dx = float(re.search(r"ship_deep_dx([0-9.]+)", str(path)).group(1))
+        return -dx, path.name
+    return tuple(str(p.relative_to(ROOT)) for p in sorted(ROOT.glob(f"{CAMPAIGN}/ship_deep_dx*/runs/case*_H*.json"),
+                                                          key=key))
+
+
+SHIP_CAMPAIGN = _ship_campaign_files()
+
+
+def _date_of(source: str, record: dict | None = None) -> str:
+    """A result's date: its provenance's, else its record's, else the date in its folder's name."""
+    prov = _provenance_block(source) or {}
+    date = prov.get("date") or (record or {}).get("date")
+    if not date:
+        dated = re.search(r"\d{4}-\d{2}-\d{2}", source)
+        date = dated.group(0) if dated else None
+    return str(date)[:10] if date else "-"
+
+
+def _device_of(source: str, record_device: str | None = None) -> str:
+    """A result's device as its provenance gives it, else as the record does."""
+    prov = _provenance_block(source) or {}
+    return _device_words(prov.get("device")) or _device_words(record_device) or "-"
+
+
+def _dates(sources) -> str:
+    dates = sorted({_date_of(s) for s in sources} - {"-"})
+    return "-" if not dates else dates[0] if len(dates) == 1 else f"{dates[0]} to {dates[-1]}"
+
+
+def _seconds_once_per_batch(rows: list[dict]) -> tuple[float, int]:
+    """(the wall seconds of a sweep's launches, their number): a batch's members each record the whole
+    batch's wall time, so a batch counts once."""
+    seen, total, launches = set(), 0.0, 0
+    for r in rows:
+        if "batch of" in str(r["device"]):
+            key = (r["device"], r["wall_seconds"])
+            if key in seen:
+                continue
+            seen.add(key)
+        total += float(r["wall_seconds"])
+        launches += 1
+    return total, launches
+
+
+def _sweep_time(rows: list[dict]) -> str:
+    total, launches = _seconds_once_per_batch(rows)
+    runs = f"{len(rows)} run" + ("s" if len(rows) != 1 else "")
+    batches = f" in {launches} batch" + ("es" if launches != 1 else "")
+    return f"{n(total)} ({runs}" + (batches + ")" if launches != len(rows) else ")")
+
+
+def _resolutions(count: int) -> str:
+    """The last cell of a case's finest row: how many resolutions it has, against issue 25's three."""
+    if count >= RESOLUTIONS_WANTED:
+        return f"{count} resolutions"
+    return f"{count} of {RESOLUTIONS_WANTED} resolutions run"
+
+
+def _case_rows(label: str, rows: list[list]) -> list[list]:
+    """A case's rows (each [dx, headline, failed, time, device, date], coarse to fine): the case's name on
+    its first row, its number of distinct dx on its finest; a case with no run yet gets one row saying so."""
+    if not rows:
+        return [[label, "-", "no run yet", "-", "-", "-", "-", _resolutions(0)]]
+    count = len({r[0] for r in rows})
+    return [[label if k == 0 else ""] + r + [_resolutions(count) if k == len(rows) - 1 else ""]
+            for k, r in enumerate(rows)]
+
+
+def _failed_total(failures: dict | None) -> str:
+    return n(sum((failures or {}).values()))
+
+
+def _summary_spheric10(sources) -> list[list]:
+    rows = []
+    for source in sources:
+        d = read_json(source)
+        imp = d["comparison"]["impacts"]
+        first = imp[0]
+        rows.append([f"{d['dx']:g}",
+                     f"first peak {pct(first['peak_sim'] / first['peak_measured'] - 1)} ({first['peak_sim'] / 1e3:.2f} "
+                     f"kPa filtered against {first['peak_measured'] / 1e3:.2f}); impact times within "
+                     f"{max(abs(i['dt']) for i in imp):.3f} s",
+                     _failed_total(d["health"]["failures"]), n(d["wall_s"]), _device_of(source, d.get("device")),
+                     _date_of(source, d)])
+    return _case_rows("SPHERIC 10, sensor 1", rows)
+
+
+def _summary_spheric9(sources) -> list[list]:
+    by_liquid: dict[str, list] = {liquid: [] for liquid in S9_LIQUIDS}
+    for source in sources:
+        r = read_json(source)["run"]
+        by_liquid.setdefault(r["liquid"], []).append((r["dx"], source, r))
+    out = []
+    for liquid, runs in by_liquid.items():
+        rows = []
+        for dx, source, r in sorted(runs, key=lambda x: -x[0]):
+            rows.append([f"{dx:g}", f"amplitude {pct(r['amplitude_error'])}; roll reduction "
+                         f"{pct(r['reduction'], 1, signed=False)} against "
+                         f"{pct(r['reduction_measured'], 1, signed=False)} measured (0-{r['t_end']:g} s)",
+                         _failed_total((r.get("health") or {}).get("failures")), n(r["wall_seconds"]),
+                         _device_of(source, r.get("device")), _date_of(source)])
+        out += _case_rows(f"SPHERIC 9, {liquid}", rows)
+    return out
+
+
+def _by_motion(run: dict) -> dict[str, dict]:
+    return {r["motion"]: r for r in run["rows"]}
+
+
+def _summary_boxes(sources) -> list[list]:
+    runs = {"ren": [], "hadzic": []}
+    for source in sources:
+        d = read_json(source)
+        run = _box_runs(d)[0]
+        runs.setdefault(d["experiment"], []).append((run["dx"], source, d, run))
+    out = []
+    for experiment, label, motions in (("ren", "Ren (2015) box", ("surge", "heave", "roll")),
+                                       ("hadzic", "Hadzic (2005) box", ("heave", "roll", "sway"))):
+        rows = []
+        for dx, source, d, run in sorted(runs.get(experiment, []), key=lambda x: -x[0]):
+            m = _by_motion(run)
+            names = " / ".join(motions)
+            errors = " / ".join(f"{m[x]['error']:.2f}" for x in motions)
+            if experiment == "ren":
+                words = (f"{names}: first harmonic {' / '.join(f(m[x].get('amplitude_ratio'), 2) for x in motions)} "
+                         f"x measured, normalised rms error {errors}; drift {m['surge']['drift_sim']:.2f} m against "
+                         f"{m['surge']['drift_measured']:.2f}")
+            else:
+                words = (f"{names}: normalised rms error {errors}, rms ratio "
+                         f"{' / '.join(f(m[x]['rms_ratio'], 2) for x in motions)}")
+            rows.append([f"{dx:g}", words, _failed_total(run["health"]["failures"]), n(run["wall_s"]),
+                         _device_of(source, run.get("device")), _date_of(source, d)])
+        out += _case_rows(label, rows)
+    return out
+
+
+def _summary_waves(sources) -> list[list]:
+    out = []
+    for experiment, label in (("ciemito", "CIEMito piston waves"), ("hadzic", "Hadzic flap chirp (no box)")):
+        rows = []
+        found = [(d["dx"], s, d) for s in sources for d in [read_json(s)] if d["experiment"] == experiment]
+        for dx, source, d in sorted(found, key=lambda x: -x[0]):
+            g = d["gauges"]
+            names = " / ".join(x["gauge"] for x in g)
+            ratio = (f"height {_gauges(d, 'height_ratio', 2)} x measured" if all("height_ratio" in x for x in g)
+                     else f"rms ratio {_gauges(d, 'rms_ratio', 2)}")
+            scheme = "" if _is_default(d) else " (wave scheme)" if d["physics"] == WAVE_SCHEME else \
+                f" ({physics_words(d['physics'])})"
+            rows.append([f"{dx:g}", f"{names}: {ratio}, normalised rms error {_gauges(d, 'error', 2)}{scheme}",
+                         _failed_total(d["health_failures"]) if "health_failures" in d else "not counted",
+                         n(d["wall_s"]), _device_of(source, d.get("device")), _date_of(source, d)])
+        out += _case_rows(label, rows)
+    return out
+
+
+WAVE_SCHEME = {"kernel": "wendland_c2", "h_factor": 2.0, "alpha": 0.0}   # warpsph.cases.waves.scheme
+SLOSH_OMEGAS = ("2", "4", "8")   # rad/s: issue 25's convergence points of the sloshing tank
+
+
+def _summary_sloshing(sweeps: list[tuple[tuple[str, ...], list[dict]]]) -> list[list]:
+    """``sweeps``: (the files, their rows) of each sweep, coarse to fine."""
+    rows, coarser = [], []
+    for files, sweep in sweeps:
+        dx = float(sweep[0]["dx"])
+        by_omega = {f"{float(r['omega']):g}": r for r in sweep}
+        before = next((c for c in reversed(coarser) if c[0] > dx), None)
+        parts = []
+        for w in SLOSH_OMEGAS:
+            r = by_omega.get(w)
+            if r is None:
+                continue
+            a1 = float(r["amplitude_1"])
+            change = ""
+            if before and w in before[1]:
+                change = f" ({pct(a1 / float(before[1][w]['amplitude_1']) - 1, 1)} from dx {before[0]:g})"
+            parts.append(f"omega {w}: A1 {a1:.3f} N m{change}, alpha1 {deg(r['phase_lag_1']):.1f} deg")
+        cross = crossing_90(sweep)
+        omegas = sorted(float(r["omega"]) for r in sweep)
+        if cross is not None:
+            parts.append(f"alpha1 = 90 deg at {cross:.2f} rad/s")
+        elif len(omegas) == 1:
+            parts.append("one omega run: no 90 deg crossing to read yet")
+        else:
+            parts.append(f"alpha1 does not cross 90 deg from omega {omegas[0]:g} to {omegas[-1]:g}")
+        rows.append([f"{dx:g}", "; ".join(parts), n(sum(int(r["health_failures"] or 0) for r in sweep)),
+                     _sweep_time(sweep), _device_of(files[0], sweep[0]["device"]), _dates(files)])
+        coarser.append((dx, by_omega))
+    return _case_rows("Sloshing tank (no measurement: the paper's words)", rows)
+
+
+def _summary_ship(studies: list[tuple[tuple[str, ...], list[dict]]]) -> list[list]:
+    """``studies``: (the files, the runs' rows) of each deep-flume study, coarse to fine."""
+    rows = []
+    for files, ships in studies:
+        dx = float(ships[0]["dx"])
+        capsized = sorted((x for x in ships if x["capsized_at"] not in (None, "")),
+                          key=lambda x: float(x["capsized_at"]))
+        upright = [x for x in ships if x["capsized_at"] in (None, "")]
+        words = [f"{len(ships)} run" + ("s" if len(ships) != 1 else "") + f" of {float(ships[0]['t_end']):g} s"]
+        words.append("capsized: " + ", ".join(f"case {x['case']} H {float(x['H']):g} at {float(x['capsized_at']):.2f} s"
+                                                for x in capsized) if capsized else "none capsized")
+        if upright:
+            top = max(upright, key=lambda x: float(x["max_roll_deg"]))
+            words.append(f"largest roll of the others {float(top['max_roll_deg']):.1f} deg (case {top['case']} "
+                         f"H {float(top['H']):g})")
+        rows.append([f"{dx:g}", "; ".join(words), n(sum(int(x["health_failures"] or 0) for x in ships)),
+                     _sweep_time(ships), _device_of(files[0], ships[0]["device"]), _dates(files)])
+    return _case_rows("Ballast ship, deep flume (against the paper's statements)", rows)
+
+
+def _ship_studies(deep_csv: str, campaign: tuple[str, ...]) -> list[tuple[tuple[str, ...], list[dict]]]:
+    """The deep-flume studies, coarse to fine: the H100's table, then the campaign's runs by dx."""
+    studies = [((deep_csv,), read_csv(deep_csv))]
+    by_dx: dict[float, list] = {}
+    for source in campaign:
+        row = read_json(source)["row"]
+        by_dx.setdefault(float(row["dx"]), []).append((source, row))
+    for dx in sorted(by_dx, reverse=True):
+        files, rows = zip(*by_dx[dx])
+        studies.append((tuple(files), list(rows)))
+    return sorted(studies, key=lambda s: -float(s[1][0]["dx"]))
+
+
+def _sloshing_sweeps(csvs: tuple[str, ...], campaign: tuple[str, ...]) -> list[tuple[tuple[str, ...], list[dict]]]:
+    """The sloshing sweeps, coarse to fine: each CSV, then the campaign's per-omega runs as one sweep."""
+    sweeps = [((s,), _sweep(s)) for s in csvs]
+    if campaign:
+        sweeps.append((campaign, sorted((read_json(s) for s in campaign), key=lambda r: float(r["omega"]))))
+    return sorted(sweeps, key=lambda s: -float(s[1][0]["dx"]))
+
+
+SUMMARY_GROUPS = {"spheric10": S10_DEFAULTS, "spheric9": S9_DEFAULTS, "boxes": BOX_DEFAULTS, "waves": WAVE_RUNS,
+                  "sloshing": (SWEEP_CPU_006, SWEEP_CPU_004, SWEEP_GPU), "sloshing_campaign": SLOSH_CAMPAIGN,
+                  "ship": (DEEP_GPU,), "ship_campaign": SHIP_CAMPAIGN}
+
+
+@table("convergence_summary", *(s for group in SUMMARY_GROUPS.values() for s in group))
+def _convergence_summary(*sources):
+    """Each case's headline errors at every resolution run with its defaults, coarse to fine."""
+    groups, k = {}, 0
+    for name, group in SUMMARY_GROUPS.items():
+        groups[name], k = sources[k:k + len(group)], k + len(group)
+    rows = (_summary_spheric10(groups["spheric10"]) + _summary_spheric9(groups["spheric9"])
+            + _summary_boxes(groups["boxes"]) + _summary_waves(groups["waves"])
+            + _summary_sloshing(_sloshing_sweeps(groups["sloshing"], groups["sloshing_campaign"]))
+            + _summary_ship(_ship_studies(groups["ship"][0], groups["ship_campaign"])))
+    return md(["case", "dx (m)", "headline errors", "failed outputs (summed over the checks)", "run time (s)",
+               "device", "date", "resolutions"], rows)
+
+
 # ---------------------------------------------------------------------------------- README.md: best and worst
 
 def _run_words(source: str, dx: float) -> str:
@@ -873,9 +1172,32 @@ def _error_words(name: str, row: dict, ratio_key: str, ratio_words: str) -> str:
     return text + f", rms ratio {row['rms_ratio']:.2f}"
 
 
-@table("best_and_worst", S10, S9_EMPTY, S9_RUNS[1], REN_CAMPAIGN, HADZIC_CAMPAIGN, WAVE_RUNS[3], WAVE_RUNS[7],
-       SWEEP_CPU_006, SWEEP_CPU_004, SWEEP_GPU, DEEP_GPU)
-def _best_and_worst(s10, s9_empty, s9, ren, hadzic_box, ciemito, hadzic_waves, slosh006, slosh004, slosh002, deep):
+def _experiment_is(name: str):
+    return lambda d: d.get("experiment") == name
+
+
+def _water(d: dict) -> bool:
+    return (d.get("runs") or [d.get("run")])[0]["liquid"] == "water"
+
+
+def _finest_study(studies):
+    """The finest dx's study of (files, rows) pairs; of two at one dx, the one with more runs."""
+    return min(studies, key=lambda s: (float(s[1][0]["dx"]), -len(s[1])))
+
+
+# each case's finest run with its defaults (the campaign's files as they land; the waves: the wave scheme's)
+S10_FINEST = _finest(S10_DEFAULTS)
+S9_FINEST = _finest(S9_DEFAULTS, _water)
+REN_FINEST = _finest(BOX_DEFAULTS, _experiment_is("ren"))
+HADZIC_BOX_FINEST = _finest(BOX_DEFAULTS, _experiment_is("hadzic"))
+CIEMITO_FINEST = _finest(WAVE_RUNS, _experiment_is("ciemito"))
+HADZIC_WAVES_FINEST = _finest(WAVE_RUNS, _experiment_is("hadzic"))
+SHIP_FINEST = _finest_study(_ship_studies(DEEP_GPU, SHIP_CAMPAIGN))[0]
+
+
+@table("best_and_worst", S10_FINEST, S9_EMPTY, S9_FINEST, REN_FINEST, HADZIC_BOX_FINEST, CIEMITO_FINEST,
+       HADZIC_WAVES_FINEST, SWEEP_CPU_006, SWEEP_CPU_004, SWEEP_GPU, *SHIP_FINEST)
+def _best_and_worst(s10, s9_empty, s9, ren, hadzic_box, ciemito, hadzic_waves, slosh006, slosh004, slosh002, *ship):
     rows = []
     d = read_json(s10)
     imp = d["comparison"]["impacts"]
@@ -889,7 +1211,8 @@ def _best_and_worst(s10, s9_empty, s9, ren, hadzic_box, ciemito, hadzic_waves, s
                  f"worst); later plateaus {pct(min(i['plateau_sim'] / i['plateau_measured'] - 1 for i in imp[1:]))} to "
                  f"{pct(max(i['plateau_sim'] / i['plateau_measured'] - 1 for i in imp[1:]))}; between impacts "
                  f"normalised rms error {b['between_rms'] / b['between_measured_rms']:.2f}"])
-    e, r = read_json(s9_empty), read_json(s9)["runs"][0]
+    e, d9 = read_json(s9_empty), read_json(s9)
+    r = (d9.get("runs") or [d9.get("run")])[0]
     rows.append(["SPHERIC 9, roll", _run_words(s9, r["dx"]),
                  f"mechanics alone (empty tank, 0-{e['t_end']:g} s): normalised rms error "
                  f"{pct(e['rms_relative'], 1, signed=False)}, amplitude {pct(e['amplitude_error'], 1)}",
@@ -924,13 +1247,16 @@ def _best_and_worst(s10, s9_empty, s9, ren, hadzic_box, ciemito, hadzic_waves, s
                  "B > A2 from 6.25 to 9.5 rad/s as the paper says",
                  "alpha1 = 90 deg at " + " / ".join(f"{crossing_90(x):.2f}" for x in sweeps)
                  + f" rad/s at dx 0.006 / 0.004 / 0.002: not converged; {fails} failed outputs at dx 0.002"])
-    ships = read_csv(deep)
-    capsized = [x for x in ships if x["capsized_at"]]
+    ships = read_csv(ship[0]) if ship[0].endswith(".csv") else [read_json(x)["row"] for x in ship]
+    capsized = [x for x in ships if x["capsized_at"] not in (None, "")]
     worst_ship = max(ships, key=lambda x: int(x["health_failures"] or 0))
-    rows.append(["Ballast ship, deep flume (against the paper's statements, ballast.md)", _run_words(deep, 0.02),
+    resolutions = len({float(x[1][0]["dx"]) for x in _ship_studies(DEEP_GPU, SHIP_CAMPAIGN)})
+    rows.append(["Ballast ship, deep flume (against the paper's statements, ballast.md)",
+                 _run_words(ship[0], float(ships[0]["dx"])),
                  "; ".join(f"case {x['case']} H {float(x['H']):g} capsizes at {float(x['capsized_at']):.2f} s"
-                           for x in capsized),
-                 f"not converged (one dx); case {worst_ship['case']} H {float(worst_ship['H']):g}: "
+                           for x in capsized) or "none capsizes",
+                 ("not converged (one dx)" if resolutions == 1 else f"{resolutions} dx run (the convergence table)")
+                 + f"; case {worst_ship['case']} H {float(worst_ship['H']):g}: "
                  f"{worst_ship['health_failures']} failed outputs ({checks(worst_ship['health_checks'])})"])
     return md(["case", "finest run here", "best quantity", "worst quantity"], rows)
 

@@ -99,3 +99,52 @@ def test_every_result_file_carries_provenance_or_is_superseded():
             bare.append(rel)
     assert not bare, f"result files with no provenance (write it with warpsph.runtime.provenance, or add a " \
                      f"provenance.json to the folder, or mark them superseded): {bare}"
+
+
+def test_the_convergence_summary_reads_every_default_run_and_no_variant():
+    """Issue 25: each case at every resolution its defaults ran; the campaign's new files join by its globs."""
+    sources = set(doc_tables.TABLES["convergence_summary"].sources)
+    campaign = doc_tables.S10_CAMPAIGN + doc_tables.S9_CAMPAIGN + doc_tables.BOX_CAMPAIGN
+    for source in campaign:
+        default = doc_tables._is_default(doc_tables.read_json(source))
+        assert (source in sources) == default, source
+    assert set(doc_tables.SLOSH_CAMPAIGN + doc_tables.SHIP_CAMPAIGN) <= sources
+
+
+def test_a_case_with_fewer_than_three_resolutions_says_so():
+    two = doc_tables._case_rows("case", [["0.02", "a", "0", "1", "cpu", "2026-12-25"],
+                                         ["0.01", "b", "0", "2", "cpu", "2026-12-25"]])
+    assert [r[0] for r in two] == ["case", ""]
+    assert [r[-1] for r in two] == ["", "2 of 3 resolutions run"]
+    same_dx = doc_tables._case_rows("case", [["0.002", "gpu", "0", "1", "H100", "-"],
+                                             ["0.002", "cpu", "0", "2", "cpu", "-"]])
+    assert same_dx[-1][-1] == "1 of 3 resolutions run"   # two devices at one dx: one resolution
+    assert doc_tables._case_rows("case", [])[0][-1] == "0 of 3 resolutions run"
+    assert doc_tables._case_rows("case", [[f"{dx}", "", "", "", "", ""] for dx in (3, 2, 1)])[-1][-1] == "3 resolutions"
+    # in the generated table each case's last row says how many it has
+    lines = [line for line in doc_tables.generate("convergence_summary").splitlines() if line.startswith("| ")][1:]
+    cells = [[c.strip() for c in line.strip("|").split("|")] for line in lines]
+    for k, row in enumerate(cells):
+        last_of_case = k + 1 == len(cells) or cells[k + 1][0] != ""
+        assert bool(row[-1]) == last_of_case, row
+
+
+def test_a_batch_counts_its_wall_time_once():
+    rows = [{"device": "cuda:0 (NVIDIA H100) (batch of 2)", "wall_seconds": "10.0"},
+            {"device": "cuda:0 (NVIDIA H100) (batch of 2)", "wall_seconds": "10.0"},
+            {"device": "cuda:0 (NVIDIA H100) (batch of 1)", "wall_seconds": "4.0"}]
+    assert doc_tables._seconds_once_per_batch(rows) == (14.0, 2)
+    solo = [{"device": "cpu", "wall_seconds": "3.0"}, {"device": "cpu", "wall_seconds": "3.0"}]
+    assert doc_tables._seconds_once_per_batch(solo) == (6.0, 2)
+
+
+def test_best_and_worst_shows_each_case_at_its_finest_default_run():
+    sources = doc_tables.TABLES["best_and_worst"].sources
+    s10 = min(doc_tables.S10_DEFAULTS, key=lambda s: doc_tables.read_json(s)["dx"])
+    water = [s for s in doc_tables.S9_DEFAULTS if doc_tables.read_json(s)["run"]["liquid"] == "water"]
+    assert sources[0] == s10
+    assert sources[2] == min(water, key=lambda s: doc_tables.read_json(s)["run"]["dx"])
+    for experiment, source in (("ren", sources[3]), ("hadzic", sources[4])):
+        dxs = [doc_tables._dx_of(doc_tables.read_json(s)) for s in doc_tables.BOX_DEFAULTS
+               if doc_tables.read_json(s)["experiment"] == experiment]
+        assert doc_tables._dx_of(doc_tables.read_json(source)) == min(dxs)
