@@ -85,6 +85,11 @@ def issue25(root: str) -> list[Job]:
     # item 7, one scheme or two: the tanks at the wave scenes' scheme (Wendland C2, h = 2 dx, no artificial
     # viscosity) beside their default (cubic spline, h = 1.3 dx, alpha = 0.01)
     wave_scheme = ["--kernel", "wendland_c2", "--h-factor", "2", "--alpha", "0", "--tag", "_wendland_h2_a0"]
+    # item 8, the first peak: is it held down by the artificial compressibility? c0 twice the scene's 33.4 m/s
+    jobs.append(Job("spheric10_dx0.008_c0_66.8", "spheric10",
+                    [PY, "benchmarks/spheric10.py", "--device", "cpu", "--dx", "0.008", "--health", "count",
+                     "--progress", "--out", f"{root}/spheric10", "--c0", "66.8", "--tag", "_c0_66.8"],
+                    "spheric10/spheric10_dx0.008_c0_66.8.json", 6))
     jobs.append(Job("spheric10_dx0.008_wendland_h2_a0", "spheric10",
                     [PY, "benchmarks/spheric10.py", "--device", "cpu", "--dx", "0.008", "--health", "count",
                      "--progress", "--out", f"{root}/spheric10"] + wave_scheme,
@@ -158,7 +163,7 @@ ISSUE25_FIRST = [
     "ren_contact0.01_dx0.02", "sloshing_omega4_dx0.002", "spheric10_dx0.0035", "spheric9_water_dx0.007",
     # item 7's tank runs (started 2026-12-25 beside the two running jobs, by a second driver: --only tank_scheme)
     "tank_scheme_decay_base_dx0.006", "tank_scheme_decay_wendland_h2.0_alpha0_dx0.006",
-    "tank_scheme_decay_base_dx0.004", "tank_scheme_decay_wendland_h2.0_alpha0_dx0.004",
+    "tank_scheme_decay_base_dx0.004", "tank_scheme_decay_wendland_h2.0_alpha0_dx0.004", "spheric10_dx0.008_c0_66.8",
     "tank_scheme_sweep_omega4_dx0.004", "tank_scheme_sweep_omega3.5_dx0.004", "tank_scheme_sweep_omega3.75_dx0.004",
     "tank_scheme_sweep_omega4.25_dx0.004", "tank_scheme_sweep_omega2_dx0.004", "tank_scheme_sweep_omega8_dx0.004",
     "tank_scheme_decay_base_dx0.002", "tank_scheme_decay_wendland_h2.0_alpha0_dx0.002",
@@ -277,7 +282,8 @@ def main(argv=None):
     p.add_argument("--plan", choices=sorted(PLANS), required=True)
     p.add_argument("--jobs", type=int, default=2, help="jobs at a time (default 2: the machine's two cores)")
     p.add_argument("--root", default="docs/results/convergence_cpu", help="folder of the studies' results")
-    p.add_argument("--only", default=None, help="run only the jobs whose name contains this text")
+    p.add_argument("--only", default=None, help="run only the jobs whose name contains this text (a comma list: "
+                   "any of them)")
     p.add_argument("--list", action="store_true", help="list the jobs (done or not, estimate) and run nothing")
     p.add_argument("--progress-every", type=float, default=60.0, help="seconds between the progress lines kept in "
                    "a log (default 60)")
@@ -287,7 +293,8 @@ def main(argv=None):
     os.chdir(REPO)
     root = Path(a.root)
     plan = PLANS[a.plan](a.root)
-    jobs = [j for j in plan if a.only is None or a.only in j.name]
+    wanted = None if a.only is None else [w for w in a.only.split(",") if w]
+    jobs = [j for j in plan if wanted is None or any(w in j.name for w in wanted)]
     if a.list:
         total = 0.0
         for j in jobs:
