@@ -90,6 +90,18 @@ def issue25(root: str) -> list[Job]:
                     [PY, "benchmarks/spheric10.py", "--device", "cpu", "--dx", "0.008", "--health", "count",
                      "--progress", "--out", f"{root}/spheric10", "--c0", "66.8", "--tag", "_c0_66.8"],
                     "spheric10/spheric10_dx0.008_c0_66.8.json", 6))
+    # item 7's third candidate: the wave scenes' kernel and support with the tanks' artificial viscosity
+    # (alpha = 0.01 drains only 2 nu k^2 = 0.006 1/s from the anti-roll tank's long first mode at dx 0.004,
+    # a third of its laminar rate, and may hold the impacts' splashes that alpha = 0 let through the walls)
+    wave_kernel_a001 = ["--kernel", "wendland_c2", "--h-factor", "2", "--alpha", "0.01", "--tag", "_wendland_h2_a0.01"]
+    jobs.append(Job("spheric10_dx0.008_wendland_h2_a0.01", "spheric10",
+                    [PY, "benchmarks/spheric10.py", "--device", "cpu", "--dx", "0.008", "--health", "count",
+                     "--progress", "--out", f"{root}/spheric10"] + wave_kernel_a001,
+                    "spheric10/spheric10_dx0.008_wendland_h2_a0.01.json", 8))
+    jobs.append(Job("spheric9_water_dx0.01_wendland_h2_a0.01", "spheric9",
+                    [PY, "benchmarks/spheric9.py", "--device", "cpu", "--liquid", "water", "--dx", "0.01", "--t-end",
+                     "31.5", "--health", "count", "--progress", "--out", f"{root}/spheric9"] + wave_kernel_a001,
+                    "spheric9/spheric9_water_dx0.01_wendland_h2_a0.01.json", 20))
     jobs.append(Job("spheric10_dx0.008_wendland_h2_a0", "spheric10",
                     [PY, "benchmarks/spheric10.py", "--device", "cpu", "--dx", "0.008", "--health", "count",
                      "--progress", "--out", f"{root}/spheric10"] + wave_scheme,
@@ -127,7 +139,7 @@ def issue25(root: str) -> list[Job]:
                         note="the tank's defaults (wall_contact 0.01); 12 min at omega 4, longer periods cost more"))
     # item 7 in the tank itself: the first sloshing mode of the paper's tank at rest, free, with each scheme
     # (benchmarks/waves_decay.py --case anti-roll), and the forced sweep around resonance with the wave scheme
-    for variant in ("base", "wendland_h2.0_alpha0"):
+    for variant in ("base", "wendland_h2.0_alpha0", "wendland_h2.0"):
         for dx, est in ((0.006, 1), (0.004, 4), (0.002, 20)):
             jobs.append(Job(f"tank_scheme_decay_{variant}_dx{_g(dx)}", "anti_roll_decay",
                             [PY, "benchmarks/waves_decay.py", "--case", "anti-roll", "--dx", _g(dx), "--variants",
@@ -164,6 +176,8 @@ ISSUE25_FIRST = [
     # item 7's tank runs (started 2026-12-25 beside the two running jobs, by a second driver: --only tank_scheme)
     "tank_scheme_decay_base_dx0.006", "tank_scheme_decay_wendland_h2.0_alpha0_dx0.006",
     "tank_scheme_decay_base_dx0.004", "tank_scheme_decay_wendland_h2.0_alpha0_dx0.004", "spheric10_dx0.008_c0_66.8",
+    "tank_scheme_decay_wendland_h2.0_dx0.006", "tank_scheme_decay_wendland_h2.0_dx0.004",
+    "spheric10_dx0.008_wendland_h2_a0.01", "spheric9_water_dx0.01_wendland_h2_a0.01",
     "tank_scheme_sweep_omega4_dx0.004", "tank_scheme_sweep_omega3.5_dx0.004", "tank_scheme_sweep_omega3.75_dx0.004",
     "tank_scheme_sweep_omega4.25_dx0.004", "tank_scheme_sweep_omega2_dx0.004", "tank_scheme_sweep_omega8_dx0.004",
     "tank_scheme_decay_base_dx0.002", "tank_scheme_decay_wendland_h2.0_alpha0_dx0.002",
@@ -178,6 +192,9 @@ ISSUE25_FIRST = [
 def prioritised(jobs: list[Job], first: list[str]) -> list[Job]:
     """``jobs`` with those named in ``first`` moved to the front, in the order of ``first``."""
     by_name = {j.name: j for j in jobs}
+    twice = sorted({n for n in first if first.count(n) > 1})
+    if twice:
+        raise ValueError(f"the priority list names jobs twice: {twice}")
     unknown = [n for n in first if n not in by_name]
     if unknown:
         raise ValueError(f"the priority list names jobs the plan does not have: {unknown}")
@@ -203,6 +220,8 @@ def smoke(root: str) -> list[Job]:
         Job("ship", "ship", [PY, "-m", "warpsph", "ballast-sweep", "--flume", "deep", "--cases", "2", "--Hs", "0.625",
                              "--dx", "0.02", "--t-end", "0.04", "--health", "count", "--out", f"{root}/ship"],
             "ship/runs/case2_H0.625.json", 0.2),
+        Job("decay", "decay", [PY, "benchmarks/waves_decay.py", "--case", "anti-roll", "--dx", "0.01", "--t-end", "0.5",
+                               "--variants", "base", "--out", f"{root}/decay"], "decay/anti_roll_base_dx0.01.json", 0.1),
     ]
 
 
