@@ -125,6 +125,13 @@ def issue25(root: str) -> list[Job]:
                          "--health", "count", "--fluid-wall-repulsion", "0.01", "--progress",
                          "--out", f"{root}/ren/ren_contact0.01.json"],
                         f"ren/ren_contact0.01_dx{_g(dx)}.json", est))
+    # item 8, the Ren box's heave (1.12 to 1.25 times the measured): are the flume's waves too high? The flume
+    # without the box, the wave's height where the box would be (benchmarks/ren_incident_wave.py)
+    for dx, est in ((0.02, 3), (0.014, 8), (0.01, 20)):
+        jobs.append(Job(f"ren_incident_dx{_g(dx)}", "ren_incident",
+                        [PY, "benchmarks/ren_incident_wave.py", "--dx", _g(dx), "--device", "cpu", "--progress",
+                         "--out", f"{root}/ren_incident", "--box-runs", f"{root}/ren"],
+                        f"ren_incident/ren_flume_dx{_g(dx)}.json", est))
     for liquid in ("oil", "glycerin"):
         # the liquids' cost is not in the issue's table: the water's (their viscous steps may cost more)
         spheric9(liquid, ((0.01, 8), (0.007, 17), (0.005, 35)))
@@ -177,7 +184,8 @@ ISSUE25_FIRST = [
     "tank_scheme_decay_base_dx0.006", "tank_scheme_decay_wendland_h2.0_alpha0_dx0.006",
     "tank_scheme_decay_base_dx0.004", "tank_scheme_decay_wendland_h2.0_alpha0_dx0.004", "spheric10_dx0.008_c0_66.8",
     "tank_scheme_decay_wendland_h2.0_dx0.006", "tank_scheme_decay_wendland_h2.0_dx0.004",
-    "spheric10_dx0.008_wendland_h2_a0.01", "spheric9_water_dx0.01_wendland_h2_a0.01",
+    "spheric10_dx0.008_wendland_h2_a0.01", "ren_incident_dx0.02", "ren_incident_dx0.014",
+    "spheric9_water_dx0.01_wendland_h2_a0.01",
     "tank_scheme_sweep_omega4_dx0.004", "tank_scheme_sweep_omega3.5_dx0.004", "tank_scheme_sweep_omega3.75_dx0.004",
     "tank_scheme_sweep_omega4.25_dx0.004", "tank_scheme_sweep_omega2_dx0.004", "tank_scheme_sweep_omega8_dx0.004",
     "tank_scheme_decay_base_dx0.002", "tank_scheme_decay_wendland_h2.0_alpha0_dx0.002",

@@ -53,6 +53,20 @@ def test_scene_builds_the_readme_box(make, dx, box, cog, maker):
     assert fx[beside, 1].max() == pytest.approx(p.depth - 0.5 * dx, abs=0.01 * dx)
 
 
+def test_the_ren_flume_without_its_box_is_the_same_flume_with_the_water_filled_in():
+    # the waves the box meets (benchmarks/ren_incident_wave.py): no body, a gauge at the box's x, the same
+    # walls and paddle, and the box's displaced water (0.30 m x 0.10 m draft) there instead
+    dx = 0.05
+    with_box, without = ren2015_box_flume(dx), ren2015_box_flume(dx, box=False)
+    assert not any(s.factory == "RigidBodies" for s in without.components)
+    assert without.params.gauges == {"G1": 1.0, "GB": 1.8, "G3": 3.0}
+    assert without.params.cog0 == with_box.params.cog0 and without.params.mass == with_box.params.mass
+    flume = [g for g in with_box.wall_groups if g.name != "box"]
+    assert sum(g.count for g in flume) == without.n_wall
+    # the hole's lattice sites: 6 columns of 2 rows at dx = 0.05 m
+    assert without.n_fluid - with_box.n_fluid == round(0.30 / dx) * round(0.10 / dx)
+
+
 def test_bad_input_is_refused():
     with pytest.raises(ValueError, match="dx"):
         hadzic_box_flume(0.03)

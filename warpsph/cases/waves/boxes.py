@@ -138,14 +138,16 @@ def _physics(physics: dict) -> dict:
     return wave_physics(physics)
 
 
-def ren2015_box_flume(dx: float = 0.02, *, ramp_time: float = 0.0, second_order: bool = True,
+def ren2015_box_flume(dx: float = 0.02, *, ramp_time: float = 0.0, second_order: bool = True, box: bool = True,
                       **physics) -> Scene:
     """Ren et al. (2015): the piston flume and box of the module docstring.
 
     ``ramp_time`` (s): the piston's smooth start (0 as in the experiment's set-up); ``second_order``:
     Madsen's paddle correction (on, as there). The beach is cut at z = 0.7 m (0.3 m above the still
     water; the waves' run-up stays below). Gauges ``eta_1`` and ``eta_3`` (1.0 m and 3.0 m from the
-    piston, ahead of and behind the box) show the waves made. ``physics``: as for
+    piston, ahead of and behind the box) show the waves made. ``box=False``: the same flume without
+    the box, with one more gauge, ``GB``, where the box's centre would be (1.8 m): the waves the box
+    meets (``scene.params`` still describes the box, which is not there). ``physics``: as for
     :class:`warpsph.SceneBuilder`, over :data:`WAVE_SCHEME`.
     """
     depth, x_offset = 0.40, 0.2
@@ -154,17 +156,24 @@ def ren2015_box_flume(dx: float = 0.02, *, ramp_time: float = 0.0, second_order:
     maker = WaveMaker("piston", period=1.2, height=0.10, ramp_time=ramp_time, second_order=second_order)
     top = 0.7
     bed = [(5.0 - x_offset, 0.0), (5.0 - x_offset + top * 7.0 / 1.8, top)]
-    gauges = {"G1": 1.0, "G3": 3.0}
-    box = {}
+    box_x = 2.0 - x_offset
+    gauges = {"G1": 1.0, "G3": 3.0} if box else {"G1": 1.0, "GB": box_x, "G3": 3.0}
+    box_constants_at_start = {}
 
     def with_box(b):
-        box.update(add_box(b, x=2.0 - x_offset, depth=depth, width=0.30, height=0.20, relative_density=0.5))
+        if box:
+            box_constants_at_start.update(add_box(b, x=box_x, depth=depth, width=0.30, height=0.20,
+                                                  relative_density=0.5))
+        else:  # what the box would be, for the params; no body
+            c = box_constants(0.30, 0.20, 0.5, rho0=b.rho0, g=b.g)
+            box_constants_at_start.update(c, cog=(box_x, depth - c["draft"] + c["kg"]))
 
     scene, motion = _bed_flume(dx, maker, depth=depth, bed=bed, wall_height=0.8, gauges=gauges,
-                               name="ren2015_box", before_build=with_box, **_physics(physics))
+                               name="ren2015_box" if box else "ren2015_flume", before_build=with_box,
+                               **_physics(physics))
     wave = maker.theory(depth, g=float(scene.physics.gravity))
     return scene.replace(params=_params("ren", "piston", depth, x_offset, gauges, wave.period, wave.height,
-                                        motion.end, 0.30, 0.20, 0.5, box))
+                                        motion.end, 0.30, 0.20, 0.5, box_constants_at_start))
 
 
 def hadzic_box_flume(dx: float = 0.01, *, record_scale: float = HADZIC_SIGN, **physics) -> Scene:
