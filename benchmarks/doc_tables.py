@@ -854,6 +854,119 @@ def _sloshing_cpu_check(*sources):
                "change 0.004 -> 0.002"], rows)
 
 
+# ---------------------------------------------------------------------------------- issue 25 item 7: one scheme or two
+
+TANK_SCHEMES = {"base": "the tanks' (cubic spline, h 1.3 dx, alpha 0.01)",
+                "wendland_h2.0_alpha0": "the waves' (Wendland C2, h 2 dx, alpha 0)",
+                "wendland_h2.0": "Wendland C2, h 2 dx, alpha 0.01"}
+"""benchmarks/waves_decay.py's variant names of the anti-roll tank's runs, in words."""
+
+
+def _decay_key(path: Path):
+    name = path.name
+    variant = next((v for v in sorted(TANK_SCHEMES, key=len, reverse=True) if f"anti_roll_{v}_dx" in name), name)
+    dx = float(re.search(r"_dx([0-9.]+)\.json$", name).group(1))
+    return (list(TANK_SCHEMES).index(variant) if variant in TANK_SCHEMES else 99, -dx)
+
+
+ANTI_ROLL_DECAY = tuple(str(p.relative_to(ROOT)) for p in
+                        sorted(ROOT.glob(f"{CAMPAIGN}/anti_roll_decay/anti_roll_*_dx*.json"), key=_decay_key))
+
+
+@table("anti_roll_decay_cpu", *ANTI_ROLL_DECAY)
+def _anti_roll_decay(*sources):
+    if not sources:
+        return "No run of this study has finished yet."
+    rows = []
+    for source in sources:
+        d = read_json(source)
+        if "failed" in d:
+            rows.append([TANK_SCHEMES.get(d["variant"], d["variant"]), f"{d['dx']:g}", f(d["layers"], 1), n(d["fluid"]),
+                         f"stopped: {d['failed']}", "", "", "", "", "", "", f(d.get("wall_s"), 0), ""])
+            continue
+        m = d["mode_rms_last_period"]
+        rows.append([TANK_SCHEMES.get(d["variant"], d["variant"]), f"{d['dx']:g}", f(d["layers"], 1), n(d["fluid"]),
+                     f(d["gamma"], 3), f(d["gamma_mode1"], 3), f(d["gamma_mode1"] / d["laminar"], 1),
+                     pct(d["omega_error"], 1), f(d["noise_ke_fraction"], 3), f(m["2"] / m["1"], 2), n(d["steps"]),
+                     f(d["wall_s"], 0), failures((d.get("health") or {}).get("failures"))])
+    return md(["scheme", "dx (m)", "layers", "fluid", "gamma at L/8, 7L/8 (1/s)", "gamma of mode 1 (1/s)",
+               "mode 1 / laminar", "frequency error", "noise / KE", "mode 2 / mode 1, last period",
+               "steps", "CPU s", "failed outputs"], rows)
+
+
+SLOSH_WAVE_SCHEME = tuple(sorted((str(p.relative_to(ROOT)) for p in
+                                  ROOT.glob(f"{CAMPAIGN}/sloshing_wave_scheme_dx0.004/runs/sweep_omega*_dx0.004.json")),
+                                 key=lambda p: float(re.search(r"omega([0-9.]+)_dx", p).group(1))))
+
+
+@table("sloshing_wave_scheme_dx0.004", *SLOSH_WAVE_SCHEME, SWEEP_CPU_004, SWEEP_GPU)
+def _sloshing_wave_scheme(*sources):
+    """The forced sweep with the wave scenes' scheme at dx 0.004 beside the tank's scheme at 0.004 (CPU) and
+    0.002 (H100), and the 90-degree crossing of each where its runs bracket it."""
+    *runs, cpu004, gpu = sources
+    if not runs:
+        return "No run of this study has finished yet."
+    base004 = {round(float(r["omega"]), 4): r for r in read_csv(cpu004)}
+    base002 = {round(float(r["omega"]), 4): r for r in read_csv(gpu)}
+    rows, wave = [], []
+    for source in runs:
+        r = read_json(source)
+        wave.append(r)
+        w = round(float(r["omega"]), 4)
+        b4, b2 = base004.get(w), base002.get(w)
+        a1, al = float(r["amplitude_1"]), deg(float(r["phase_lag_1"]))
+        rows.append([f"{w:g}", n(r["steps"]), f(r["wall_seconds"], 0), str(r["health_failures"]), f(a1, 3), f(al, 1),
+                     f"{float(b4['amplitude_1']):.3f} / {deg(float(b4['phase_lag_1'])):.1f}" if b4 else "-",
+                     pct(a1 / float(b4["amplitude_1"]) - 1, 1) if b4 else "-",
+                     f"{float(b2['amplitude_1']):.3f} / {deg(float(b2['phase_lag_1'])):.1f}" if b2 else "-"])
+    table_rows = md(["omega (rad/s)", "steps", "CPU s", "failed outputs", "A1 (N m)", "alpha1 (deg)",
+                     "tanks' scheme, dx 0.004 (CPU): A1 / alpha1", "A1 change, wave scheme",
+                     "tanks' scheme, dx 0.002 (H100): A1 / alpha1"], rows)
+    crossings = []
+    for name, sweep in (("wave scheme, dx 0.004", sorted(wave, key=lambda r: float(r["omega"]))),
+                        ("tanks' scheme, dx 0.004", read_csv(cpu004)), ("tanks' scheme, dx 0.002", read_csv(gpu))):
+        c = crossing_90(sweep)
+        crossings.append(f"{name}: {c:.2f} rad/s" if c is not None else f"{name}: not bracketed by its runs")
+    return table_rows + "\n\nalpha1 = 90 deg at: " + "; ".join(crossings) + "."
+
+
+REN_INCIDENT = _campaign_files("ren_incident/ren_flume_dx*.json")
+
+
+@table("ren_incident_wave_cpu", *REN_INCIDENT,
+       *(s for s in BOX_CAMPAIGN if re.search(r"/ren_dx[0-9.]+\.json$", s) and any(
+           f"ren_flume_dx{re.search(r'_dx([0-9.]+)', s).group(1)}.json" in r for r in REN_INCIDENT)))
+def _ren_incident(*sources):
+    """The Ren flume without the box against the box runs at the same dx (the box's heave beside it)."""
+    flumes = [s for s in sources if "ren_incident" in s]
+    if not flumes:
+        return "No run of this study has finished yet."
+    heave = {}
+    for s in sources:
+        if "ren_incident" in s:
+            continue
+        d = read_json(s)
+        run = _box_runs(d)[0]
+        if isinstance(d.get("physics"), dict) and d["physics"]:
+            continue
+        for r in run["rows"]:
+            if r["motion"] == "heave":
+                heave[round(float(run["dx"]), 6)] = r.get("amplitude_ratio")
+    rows = []
+    for s in flumes:
+        d = read_json(s)
+        g, wb = d["gauges"], d.get("with_box") or {}
+        rows.append([f"{d['dx']:g}", n(d["fluid"]),
+                     " / ".join(f(g[k]["H1_ratio"], 3) for k in ("G1", "GB", "G3")),
+                     " / ".join(f(g[k]["H_ratio"], 3) for k in ("G1", "GB", "G3")),
+                     " / ".join(f(wb[k]["H1_ratio"], 3) if k in wb else "-" for k in ("G1", "G3")),
+                     f(heave.get(round(float(d["dx"]), 6)), 2), f(d["wall_s"], 0),
+                     failures((d.get("health") or {}).get("failures"))])
+    return md(["dx (m)", "fluid", "no box: H1 / 0.10 m at G1 / GB / G3", "no box: H / 0.10 m at G1 / GB / G3",
+               "with the box: H1 / 0.10 m at G1 / G3", "box heave, first harmonic / measured", "CPU s",
+               "failed outputs"], rows)
+
+
 # ---------------------------------------------------------------------------------- README.md: convergence summary
 
 RESOLUTIONS_WANTED = 3   # issue 25: each case's error at three or more resolutions
