@@ -292,6 +292,11 @@ SWEEP_GPU = f"{RESULTS}/gpu_h100_2026-12-22_graph_fix/sloshing_sweep_dx0.002/swe
 SWEEP_CPU_006 = f"{RESULTS}/sloshing_sweep_cpu_2026-12-22/contact0.01/sweep.csv"
 SWEEP_CPU_006_PLAIN = f"{RESULTS}/sloshing_sweep_cpu_2026-12-22/default/sweep.csv"
 SWEEP_CPU_004 = f"{RESULTS}/sloshing_sweep_cpu_2026-12-22/dx0.004_contact0.01/sweep.csv"
+H200 = f"{RESULTS}/gpu_h200_2026-12-25"
+SWEEP_GPU_0015 = f"{H200}/sloshing_dx0.0015/sweep.csv"
+"""The tank's defaults at dx 0.0015 around the crossing only (omega 3.5 to 4.5), one H200, 2026-12-25."""
+WAVE_SWEEPS_GPU = (f"{H200}/sloshing_wave_scheme_dx0.002/sweep.csv", f"{H200}/sloshing_wave_scheme_dx0.0015/sweep.csv")
+"""The wave scenes' scheme on the tank around the crossing (omega 3.5 to 4.5), one H200, 2026-12-25."""
 
 
 def _sweep(source: str) -> list[dict]:
@@ -346,7 +351,7 @@ def _sloshing_sweep_cpu(contact, plain):
                "alpha1, wall_contact=0 (deg)", "failed outputs, wall_contact=0"], rows)
 
 
-@table("sloshing_resonance_by_dx", SWEEP_CPU_006, SWEEP_CPU_004, SWEEP_GPU)
+@table("sloshing_resonance_by_dx", SWEEP_CPU_006, SWEEP_CPU_004, SWEEP_GPU, SWEEP_GPU_0015)
 def _sloshing_resonance(*sources):
     rows = []
     for source in sources:
@@ -580,6 +585,9 @@ def _throughput_ballast_cpu(source):
 # ---------------------------------------------------------------------------------- ballast.md
 
 DEEP_GPU = f"{RESULTS}/gpu_h100_2026-12-22_graph_fix/deep_flume_dx0.02/ballast_table.csv"
+DEEP_GPU_014 = f"{RESULTS}/gpu_h200_2026-12-25/deep_flume_dx0.014/ballast_table.csv"
+"""Cases 1-3 at H = 0.5 and 0.625 m only (issue 25 item 5's finer runs), one H200."""
+DEEP_GPUS = (DEEP_GPU, DEEP_GPU_014)
 
 
 @table("ballast_deep_flume_gpu_dx0.02", DEEP_GPU)
@@ -593,6 +601,24 @@ def _ballast_deep(source):
     return md(["case", "H (m)", "largest abs(roll) (deg)", "capsized at (s)", "roll at the end (deg)",
                "largest heave (m)", "largest sway (m)", "fluid", "steps", "failed outputs (checks)"], rows)
 
+
+
+@table("ballast_deep_flume_by_dx", DEEP_GPU, DEEP_GPU_014)
+def _ballast_deep_by_dx(coarse, fine):
+    """The runs of the finer study beside the same case and H of the coarser (issue 25 item 5's error bars)."""
+    by = {(r["case"], float(r["H"])): r for r in read_csv(coarse)}
+    rows = []
+    for r in sorted(read_csv(fine), key=lambda r: (int(r["case"]), float(r["H"]))):
+        c = by.get((r["case"], float(r["H"])))
+        def words(x):
+            cap = x["capsized_at"]
+            return (f"capsized at {float(cap):.2f} s" if cap else
+                    f"largest {float(x['max_roll_deg']):.1f} deg, at the end {float(x['final_roll_deg']):.1f} deg")
+        rows.append([r["case"], f"{float(r['H']):g}", words(c) if c else "-", words(r),
+                     f"{_health(c)} / {_health(r)}" if c else _health(r)])
+    dx = [f"{float(read_csv(x)[0]['dx']):g}" for x in (coarse, fine)]
+    return md(["case", "H (m)", f"roll, dx {dx[0]}", f"roll, dx {dx[1]}",
+               f"failed outputs (checks), dx {dx[0]} / {dx[1]}"], rows)
 
 
 COUPLED = f"{RESULTS}/ballast_coupled_2026-12-19/coupled_dx0.01.json"
@@ -870,7 +896,8 @@ def _decay_key(path: Path):
 
 
 ANTI_ROLL_DECAY = tuple(str(p.relative_to(ROOT)) for p in
-                        sorted(ROOT.glob(f"{CAMPAIGN}/anti_roll_decay/anti_roll_*_dx*.json"), key=_decay_key))
+                        sorted(list(ROOT.glob(f"{CAMPAIGN}/anti_roll_decay/anti_roll_*_dx*.json"))
+                               + list(ROOT.glob(f"{H200}/anti_roll_decay/anti_roll_*_dx*.json")), key=_decay_key))
 
 
 @table("anti_roll_decay_cpu", *ANTI_ROLL_DECAY)
@@ -882,16 +909,18 @@ def _anti_roll_decay(*sources):
         d = read_json(source)
         if "failed" in d:
             rows.append([TANK_SCHEMES.get(d["variant"], d["variant"]), f"{d['dx']:g}", f(d["layers"], 1), n(d["fluid"]),
-                         f"stopped: {d['failed']}", "", "", "", "", "", "", f(d.get("wall_s"), 0), ""])
+                         f"stopped: {d['failed']}", "", "", "", "", "", "", f(d.get("wall_s"), 0), "",
+                         _device_words(d.get("device_name") or d.get("device"))])
             continue
         m = d["mode_rms_last_period"]
         rows.append([TANK_SCHEMES.get(d["variant"], d["variant"]), f"{d['dx']:g}", f(d["layers"], 1), n(d["fluid"]),
                      f(d["gamma"], 3), f(d["gamma_mode1"], 3), f(d["gamma_mode1"] / d["laminar"], 1),
                      pct(d["omega_error"], 1), f(d["noise_ke_fraction"], 3), f(m["2"] / m["1"], 2), n(d["steps"]),
-                     f(d["wall_s"], 0), failures((d.get("health") or {}).get("failures"))])
+                     f(d["wall_s"], 0), failures((d.get("health") or {}).get("failures")),
+                     _device_words(d.get("device_name") or d.get("device"))])
     return md(["scheme", "dx (m)", "layers", "fluid", "gamma at L/8, 7L/8 (1/s)", "gamma of mode 1 (1/s)",
                "mode 1 / laminar", "frequency error", "noise / KE", "mode 2 / mode 1, last period",
-               "steps", "CPU s", "failed outputs"], rows)
+               "steps", "wall s", "failed outputs", "device"], rows)
 
 
 SLOSH_WAVE_SCHEME = tuple(sorted((str(p.relative_to(ROOT)) for p in
@@ -899,43 +928,47 @@ SLOSH_WAVE_SCHEME = tuple(sorted((str(p.relative_to(ROOT)) for p in
                                  key=lambda p: float(re.search(r"omega([0-9.]+)_dx", p).group(1))))
 
 
-@table("sloshing_wave_scheme_dx0.004", *SLOSH_WAVE_SCHEME, SWEEP_CPU_004, SWEEP_GPU)
+@table("sloshing_wave_scheme", *SLOSH_WAVE_SCHEME, *WAVE_SWEEPS_GPU, SWEEP_CPU_004, SWEEP_GPU, SWEEP_GPU_0015)
 def _sloshing_wave_scheme(*sources):
-    """The forced sweep with the wave scenes' scheme at dx 0.004 beside the tank's scheme at 0.004 (CPU) and
-    0.002 (H100), and the 90-degree crossing of each where its runs bracket it."""
-    *runs, cpu004, gpu = sources
-    if not runs:
-        return "No run of this study has finished yet."
-    base004 = {round(float(r["omega"]), 4): r for r in read_csv(cpu004)}
-    base002 = {round(float(r["omega"]), 4): r for r in read_csv(gpu)}
-    rows, wave = [], []
-    for source in runs:
-        r = read_json(source)
-        wave.append(r)
-        w = round(float(r["omega"]), 4)
-        b4, b2 = base004.get(w), base002.get(w)
-        a1, al = float(r["amplitude_1"]), deg(float(r["phase_lag_1"]))
-        rows.append([f"{w:g}", n(r["steps"]), f(r["wall_seconds"], 0), str(r["health_failures"]), f(a1, 3), f(al, 1),
-                     f"{float(b4['amplitude_1']):.3f} / {deg(float(b4['phase_lag_1'])):.1f}" if b4 else "-",
-                     pct(a1 / float(b4["amplitude_1"]) - 1, 1) if b4 else "-",
-                     f"{float(b2['amplitude_1']):.3f} / {deg(float(b2['phase_lag_1'])):.1f}" if b2 else "-"])
-    table_rows = md(["omega (rad/s)", "steps", "CPU s", "failed outputs", "A1 (N m)", "alpha1 (deg)",
-                     "tanks' scheme, dx 0.004 (CPU): A1 / alpha1", "A1 change, wave scheme",
-                     "tanks' scheme, dx 0.002 (H100): A1 / alpha1"], rows)
-    crossings = []
-    for name, sweep in (("wave scheme, dx 0.004", sorted(wave, key=lambda r: float(r["omega"]))),
-                        ("tanks' scheme, dx 0.004", read_csv(cpu004)), ("tanks' scheme, dx 0.002", read_csv(gpu))):
-        c = crossing_90(sweep)
-        crossings.append(f"{name}: {c:.2f} rad/s" if c is not None else f"{name}: not bracketed by its runs")
-    return table_rows + "\n\nalpha1 = 90 deg at: " + "; ".join(crossings) + "."
+    """The forced tank with the wave scenes' scheme beside the tanks' scheme, at each dx run, around the
+    crossing: A1 / alpha1 per omega, then each sweep's 90-degree crossing and failed outputs."""
+    k = len(SLOSH_WAVE_SCHEME)
+    cpu_runs, gpu_wave, tank = sources[:k], sources[k:k + len(WAVE_SWEEPS_GPU)], sources[k + len(WAVE_SWEEPS_GPU):]
+    sweeps = []   # (label, rows by omega)
+    if cpu_runs:
+        sweeps.append(("wave scheme, dx 0.004 (CPU)", [read_json(x) for x in cpu_runs]))
+    for x in gpu_wave:
+        rows = _sweep(x)
+        sweeps.append((f"wave scheme, dx {float(rows[0]['dx']):g} ({_device_words(rows[0]['device'])})", rows))
+    for x in tank:
+        rows = _sweep(x)
+        sweeps.append((f"tanks' scheme, dx {float(rows[0]['dx']):g} ({_device_words(rows[0]['device'])})", rows))
+    by = [{round(float(r["omega"]), 4): r for r in rows} for _, rows in sweeps]
+    omegas = sorted({w for label, rows in sweeps if label.startswith("wave") for w in
+                     (round(float(r["omega"]), 4) for r in rows)})
+    body = []
+    for w in omegas:
+        body.append([f"{w:g}"] + [f"{float(b[w]['amplitude_1']):.3f} / {deg(float(b[w]['phase_lag_1'])):.1f}"
+                                  if w in b else "-" for b in by])
+    # the crossing over each sweep's own runs (the tanks' full sweeps bracket it with their neighbours)
+    body.append(["alpha1 = 90 deg at (rad/s)"] + [
+        f(crossing_90(sorted(rows, key=lambda r: float(r["omega"]))), 2) for _, rows in sweeps])
+    body.append(["failed outputs, these omegas"] + [
+        n(sum(int(b[w]["health_failures"] or 0) for w in omegas if w in b)) for b in by])
+    return md(["omega (rad/s): A1 (N m) / alpha1 (deg)"] + [label for label, _ in sweeps], body)
 
 
 REN_INCIDENT = _campaign_files("ren_incident/ren_flume_dx*.json")
 
 
+def _box_run_beside(flume: str) -> str:
+    """The Ren box run (defaults) at the dx of a flume-only run of benchmarks/ren_incident_wave.py."""
+    dx = re.search(r"_dx([0-9.]+?)\.json$", flume).group(1)
+    return f"{CAMPAIGN}/ren/ren_dx{dx}.json"
+
+
 @table("ren_incident_wave_cpu", *REN_INCIDENT,
-       *(s for s in BOX_CAMPAIGN if re.search(r"/ren_dx[0-9.]+\.json$", s) and any(
-           f"ren_flume_dx{re.search(r'_dx([0-9.]+)', s).group(1)}.json" in r for r in REN_INCIDENT)))
+       *(b for b in map(_box_run_beside, REN_INCIDENT) if path_of(b).exists()))
 def _ren_incident(*sources):
     """The Ren flume without the box against the box runs at the same dx (the box's heave beside it)."""
     flumes = [s for s in sources if "ren_incident" in s]
@@ -1226,9 +1259,9 @@ def _summary_ship(studies: list[tuple[tuple[str, ...], list[dict]]]) -> list[lis
     return _case_rows("Ballast ship, deep flume (against the paper's statements)", rows)
 
 
-def _ship_studies(deep_csv: str, campaign: tuple[str, ...]) -> list[tuple[tuple[str, ...], list[dict]]]:
-    """The deep-flume studies, coarse to fine: the H100's table, then the campaign's runs by dx."""
-    studies = [((deep_csv,), read_csv(deep_csv))]
+def _ship_studies(deep_csvs: tuple[str, ...], campaign: tuple[str, ...]) -> list[tuple[tuple[str, ...], list[dict]]]:
+    """The deep-flume studies, coarse to fine: the GPUs' tables, then the campaign's runs by dx."""
+    studies = [((x,), read_csv(x)) for x in deep_csvs]
     by_dx: dict[float, list] = {}
     for source in campaign:
         row = read_json(source)["row"]
@@ -1249,7 +1282,7 @@ def _sloshing_sweeps(csvs: tuple[str, ...], campaign: tuple[str, ...]) -> list[t
 
 SUMMARY_GROUPS = {"spheric10": S10_DEFAULTS, "spheric9": S9_DEFAULTS, "boxes": BOX_DEFAULTS, "waves": WAVE_RUNS,
                   "sloshing": (SWEEP_CPU_006, SWEEP_CPU_004, SWEEP_GPU), "sloshing_campaign": SLOSH_CAMPAIGN,
-                  "ship": (DEEP_GPU,), "ship_campaign": SHIP_CAMPAIGN}
+                  "ship": DEEP_GPUS, "ship_campaign": SHIP_CAMPAIGN}
 
 
 @table("convergence_summary", *(s for group in SUMMARY_GROUPS.values() for s in group))
@@ -1261,7 +1294,7 @@ def _convergence_summary(*sources):
     rows = (_summary_spheric10(groups["spheric10"]) + _summary_spheric9(groups["spheric9"])
             + _summary_boxes(groups["boxes"]) + _summary_waves(groups["waves"])
             + _summary_sloshing(_sloshing_sweeps(groups["sloshing"], groups["sloshing_campaign"]))
-            + _summary_ship(_ship_studies(groups["ship"][0], groups["ship_campaign"])))
+            + _summary_ship(_ship_studies(groups["ship"], groups["ship_campaign"])))
     return md(["case", "dx (m)", "headline errors", "failed outputs (summed over the checks)", "run time (s)",
                "device", "date", "resolutions"], rows)
 
@@ -1305,7 +1338,7 @@ REN_FINEST = _finest(BOX_DEFAULTS, _experiment_is("ren"))
 HADZIC_BOX_FINEST = _finest(BOX_DEFAULTS, _experiment_is("hadzic"))
 CIEMITO_FINEST = _finest(WAVE_RUNS, _experiment_is("ciemito"))
 HADZIC_WAVES_FINEST = _finest(WAVE_RUNS, _experiment_is("hadzic"))
-SHIP_FINEST = _finest_study(_ship_studies(DEEP_GPU, SHIP_CAMPAIGN))[0]
+SHIP_FINEST = _finest_study(_ship_studies(DEEP_GPUS, SHIP_CAMPAIGN))[0]
 
 
 @table("best_and_worst", S10_FINEST, S9_EMPTY, S9_FINEST, REN_FINEST, HADZIC_BOX_FINEST, CIEMITO_FINEST,
@@ -1363,7 +1396,7 @@ def _best_and_worst(s10, s9_empty, s9, ren, hadzic_box, ciemito, hadzic_waves, s
     ships = read_csv(ship[0]) if ship[0].endswith(".csv") else [read_json(x)["row"] for x in ship]
     capsized = [x for x in ships if x["capsized_at"] not in (None, "")]
     worst_ship = max(ships, key=lambda x: int(x["health_failures"] or 0))
-    resolutions = len({float(x[1][0]["dx"]) for x in _ship_studies(DEEP_GPU, SHIP_CAMPAIGN)})
+    resolutions = len({float(x[1][0]["dx"]) for x in _ship_studies(DEEP_GPUS, SHIP_CAMPAIGN)})
     rows.append(["Ballast ship, deep flume (against the paper's statements, ballast.md)",
                  _run_words(ship[0], float(ships[0]["dx"])),
                  "; ".join(f"case {x['case']} H {float(x['H']):g} capsizes at {float(x['capsized_at']):.2f} s"
