@@ -15,7 +15,11 @@ Prints a table and writes, as each run ends, ``<out>_dx<dx>.json`` (its rows, wa
 and the ``provenance`` block of :mod:`warpsph.runtime.provenance`) beside ``<out>_dx<dx>.npz`` (the
 simulated motions: t, sway, heave, roll, the gauges), then ``--out`` itself: the rows of every
 finished dx of that name. A dx whose JSON is complete is not run again (``--force`` reruns it): the
-same command resumes. ``--plot FIG.png --series A.npz,B.npz`` runs nothing: it draws those
+same command resumes; with ``--checkpoint DIR`` a run cut short resumes too: each run saves its whole
+state into ``DIR/<out name>_dx<dx>`` every ``--checkpoint-dt`` (default 1 s of simulated time), and
+the same command run again after being killed continues it from its latest checkpoint
+(:func:`warpsph.runtime.resumable.run_resumable`; its files are the uninterrupted run's but for the
+wall times and the provenance). ``--plot FIG.png --series A.npz,B.npz`` runs nothing: it draws those
 series over the measured records (roll counter-clockwise positive, the record times ``--roll-sign``).
 
     python benchmarks/boxes_in_waves.py --experiment ren --plot ren.png --series ren_dx0.04.npz,ren_dx0.03.npz
@@ -34,10 +38,13 @@ import numpy as np
 from warpsph.cases.waves.boxes import ROLL_SIGN, compare, hadzic_box_flume, ren2015_box_flume
 from warpsph.config import add_physics_arguments, physics_from_args
 from warpsph.runtime.provenance import provenance, read_result, write_result
+from warpsph.runtime.resumable import add_checkpoint_arguments, checkpoint_dt_of, earlier_wall_seconds, run_resumable
 from warpsph.runtime.run import run
 
 SETUPS = {"ren": dict(scene=ren2015_box_flume, t_end=9.0, output_dt=0.02),
           "hadzic": dict(scene=hadzic_box_flume, t_end=8.2, output_dt=0.01)}
+CHECKPOINT_EVERY = 1.0
+"""Default simulated seconds between two checkpoints with --checkpoint (rounded to whole outputs)."""
 
 
 def _floats(text):
@@ -59,6 +66,8 @@ def main(argv=None):
     p.add_argument("--progress", action="store_true", help="print each run's progress line on stderr")
     p.add_argument("--force", action="store_true", help="run again a dx whose result file beside --out is complete "
                    "(default: skip it)")
+    add_checkpoint_arguments(p, every=CHECKPOINT_EVERY, output_dt="0.02 s for ren, 0.01 s for hadzic",
+                             runs="DIR/<--out's name>_dx<dx>")
     add_physics_arguments(p)  # the package's physics flags (--kernel, --fluid-wall-repulsion...): the scene's unless given
     p.add_argument("--plot", default=None, help="draw --series over the records into this PNG (no run)")
     p.add_argument("--series", default=None, help="comma list of .npz files this tool wrote, for --plot")
@@ -85,12 +94,18 @@ def main(argv=None):
             print(f"{a.experiment}: dx {dx} m done ({path}), skipped", flush=True)
             continue
         t_start = time.time()
-        res = run(scene, t_end=t_end, output_dt=setup["output_dt"], device=a.device, progress=a.progress,
-                  health=a.health)
+        options = dict(output_dt=setup["output_dt"], device=a.device, progress=a.progress, health=a.health)
+        if a.checkpoint:
+            name = f"{os.path.basename(stem) if stem else a.experiment}_dx{dx:g}"
+            res = run_resumable(scene, t_end, checkpoint=os.path.join(a.checkpoint, name),
+                                checkpoint_dt=checkpoint_dt_of(a, setup["output_dt"], CHECKPOINT_EVERY), **options)
+        else:
+            res = run(scene, t_end=t_end, **options)
         rows = compare(res.times, res.series, scene.params, roll_sign=a.roll_sign, time_shift=a.time_shift)
         runs.append(dict(dx=dx, fluid=scene.n_fluid, walls=scene.n_wall, h=scene.h, c0=scene.c0,
                          steps=res.stats["steps"], wall_s=res.stats["wall_seconds"], device=res.stats["device"],
-                         total_s=time.time() - t_start, capsized_at=res.capsized_at, health=res.stats.get("health"),
+                         total_s=time.time() - t_start + earlier_wall_seconds(res), capsized_at=res.capsized_at,
+                         health=res.stats.get("health"),
                          rows=rows))
         print(f"{a.experiment}: dx {dx} m, {scene.n_fluid} fluid particles, {res.stats['steps']} steps, "
               f"{res.stats['wall_seconds']:.0f} s on {res.stats['device']}; health {res.stats.get('health')}",

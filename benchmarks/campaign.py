@@ -14,6 +14,14 @@ seconds); each finished job appends a line to ``<root>/campaign_status.jsonl`` (
 start, end, seconds, whether its result file is complete). Each running job holds a lock
 (``<study>/logs/<job>.lock``), so that drivers started side by side (another ``--only``, say)
 never run one job twice, and ``--jobs`` counts the jobs that every driver of the root runs. Results go to ``<root>/<study>/`` (``--root``, default docs/results/convergence_cpu).
+
+A job estimated at :data:`CHECKPOINT_FROM_MIN` minutes or more, of a tool that takes ``--checkpoint``
+(:data:`CHECKPOINTED`: SPHERIC 9, the boxes in waves, the ship's ``ballast-sweep``), runs with
+``--checkpoint .campaign_checkpoints/<job>`` (:data:`CHECKPOINT_ROOT`, at the repository's root, ignored
+by git): its run saves its whole state every simulated second or so, and a job cut short by the end of a
+session continues from its latest checkpoint when the next session runs it again, instead of from t = 0
+(:func:`warpsph.runtime.resumable.run_resumable`: the result as the uninterrupted run's). The job's
+checkpoint folder is deleted once its result file is complete.
 """
 
 from __future__ import annotations
@@ -23,17 +31,24 @@ import datetime
 import fcntl
 import json
 import os
+import shutil
 import subprocess
 import sys
 import threading
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 from warpsph.runtime.provenance import read_result
 
 REPO = Path(__file__).resolve().parents[1]
 PY = "python3"
+CHECKPOINT_ROOT = ".campaign_checkpoints"
+"""Folder of the jobs' checkpoints, relative to the repository's root (in .gitignore): one per job."""
+CHECKPOINT_FROM_MIN = 30.0
+"""Jobs estimated at this many minutes or more run with checkpoints (when their tool takes them)."""
+CHECKPOINTED = ("benchmarks/spheric9.py", "benchmarks/boxes_in_waves.py", "ballast-sweep")
+"""The tools (a script, or a warpsph command) that take ``--checkpoint DIR``."""
 
 
 @dataclass
@@ -204,6 +219,23 @@ def smoke(root: str) -> list[Job]:
 PLANS = {"issue25": issue25, "smoke": smoke}
 
 
+def checkpoint_folder(job: Job) -> str | None:
+    """The job's ``--checkpoint`` folder (relative to the repository's root), None when it runs without."""
+    return job.args[job.args.index("--checkpoint") + 1] if "--checkpoint" in job.args else None
+
+
+def with_checkpoints(jobs: list[Job], folder: str = CHECKPOINT_ROOT) -> list[Job]:
+    """``jobs`` with ``--checkpoint <folder>/<job name>`` added to those estimated at
+    :data:`CHECKPOINT_FROM_MIN` minutes or more whose tool takes it (:data:`CHECKPOINTED`)."""
+    out = []
+    for j in jobs:
+        if j.estimate_min >= CHECKPOINT_FROM_MIN and any(t in j.args for t in CHECKPOINTED) \
+                and checkpoint_folder(j) is None:
+            j = replace(j, args=[*j.args, "--checkpoint", f"{folder}/{j.name}"])
+        out.append(j)
+    return out
+
+
 class LogPump(threading.Thread):
     """Copies a job's output into its log: whole lines as they come, the progress line (rewritten
     after each carriage return) once every ``every`` seconds."""
@@ -286,7 +318,7 @@ def main(argv=None):
         p.error(f"--jobs {a.jobs} must be 1 or more")
     os.chdir(REPO)
     root = Path(a.root)
-    plan = PLANS[a.plan](a.root)
+    plan = with_checkpoints(PLANS[a.plan](a.root))
     jobs = [j for j in plan if a.only is None or a.only in j.name]
     if a.list:
         total = 0.0
@@ -342,6 +374,9 @@ def main(argv=None):
             pump.job_lock.close()  # releases the job's lock
             running.remove(item)
             complete = read_result(root / job.result) is not None
+            if complete and checkpoint_folder(job):
+                # the job's result is whole: its checkpoints are of no more use
+                shutil.rmtree(REPO / checkpoint_folder(job), ignore_errors=True)
             line = dict(job=job.name, study=job.study, rc=rc, started=started, ended=now(),
                         seconds=round(time.time() - t0, 1), result=job.result, complete=complete,
                         command=" ".join(job.args))

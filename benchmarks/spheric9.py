@@ -10,6 +10,11 @@ the mechanics' row and the ``provenance`` block of :mod:`warpsph.runtime.provena
 OUT/roll_<liquid>_dx<dx>.csv (the roll and the fluid's moment every output), then OUT/spheric9.json
 (the rows of every finished run in OUT, with this call's provenance). A run whose JSON in OUT is complete is not run
 again (``--force`` reruns it): the same command resumes.
+
+With ``--checkpoint DIR`` each run saves its whole state into ``DIR/<liquid>_dx<dx><tag>`` every
+``--checkpoint-dt`` (default 0.5 s of simulated time, 25 outputs), and the same command run again after
+being killed continues it from there (:func:`warpsph.runtime.resumable.run_resumable`): its files are
+the uninterrupted run's, but for the wall times and the provenance (which says where it resumed).
 """
 
 from __future__ import annotations
@@ -30,7 +35,12 @@ import warpsph as ws
 from warpsph import config
 from warpsph.cases.tuned_tank import analysis
 from warpsph.runtime.provenance import provenance, read_result, write_result
+from warpsph.runtime.resumable import add_checkpoint_arguments, checkpoint_dt_of, earlier_wall_seconds, run_resumable
 from warpsph.cases.tuned_tank.scene import empty_tank_roll, tuned_tank_spheric_tc9
+
+
+CHECKPOINT_EVERY = 0.5
+"""Default simulated seconds between two checkpoints with --checkpoint (rounded to whole outputs)."""
 
 
 def main(argv=None):
@@ -47,6 +57,7 @@ def main(argv=None):
     p.add_argument("--health", choices=("stop", "count"), default="stop",
                    help="stop at the first health failure (default) or count them (recorded in each run's row)")
     p.add_argument("--tag", default="", help="suffix of the output names (e.g. _wc0.01 for a physics variant)")
+    add_checkpoint_arguments(p, every=CHECKPOINT_EVERY, output_dt="--output-dt", runs="DIR/<liquid>_dx<dx><tag>")
     config.add_physics_arguments(p)
     a = p.parse_args(argv)
     physics = config.physics_from_args(a)
@@ -77,9 +88,14 @@ def main(argv=None):
             sys.stderr.write(f"{liq:9s} {dx:7.4f} done ({path}), skipped\n")
             continue
         start = time.perf_counter()
-        res = ws.run(scene, t_end=a.t_end, output_dt=a.output_dt, device=a.device, progress=a.progress,
-                     health=a.health)
-        wall = time.perf_counter() - start
+        options = dict(output_dt=a.output_dt, device=a.device, progress=a.progress, health=a.health)
+        if a.checkpoint:
+            res = run_resumable(scene, a.t_end, checkpoint=os.path.join(a.checkpoint, f"{liq}_dx{dx:g}{a.tag}"),
+                                checkpoint_dt=checkpoint_dt_of(a, a.output_dt, CHECKPOINT_EVERY), **options)
+        else:
+            res = ws.run(scene, t_end=a.t_end, **options)
+        # (a run resumed from its checkpoint: with the stepping of the sessions before this one)
+        wall = time.perf_counter() - start + earlier_wall_seconds(res)
         cmp = analysis.compare_roll(res.times, res.series["roll"], liq)
         empty = analysis.roll_amplitude(te, re, t_to=cmp.t_end)
         row = dict(liquid=liq, dx=dx, fluid_particles=int(len(scene.fluid_x)), wall_particles=int(len(scene.wall_x)),

@@ -4,6 +4,7 @@
     scene = ws.scenes.dam_break(resolution=20)
     res = ws.run(scene, t_end=0.3, device="cpu")
     res.times, res.series["front"]
+    ws.run_resumable(scene, 0.3, checkpoint="ck/dam", checkpoint_dt=0.03)  # resumes if killed
 
 The layers, from the bottom (docs/architecture.md): ``config``, ``errors``, ``references``,
 ``smoothing``; ``scene`` (what to simulate, NumPy); ``analysis`` (series to numbers); ``sim``
@@ -16,12 +17,13 @@ from . import features  # noqa: F401  (the feature packages register the compone
 from . import scenes
 from .errors import SimulationError
 from .runtime.result import Result
+from .runtime.resumable import run_resumable
 from .runtime.run import resume, run
 from .scene import ComponentSpec, Scene, SceneBuilder
 from .version import __version__
 
-__all__ = ["ComponentSpec", "Result", "Scene", "SceneBuilder", "SimulationError", "resume", "run", "scenes",
-           "__version__"]
+__all__ = ["ComponentSpec", "Result", "Scene", "SceneBuilder", "SimulationError", "resume", "run", "run_resumable",
+           "scenes", "__version__"]
 
 
 def __getattr__(name):

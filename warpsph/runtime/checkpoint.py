@@ -8,12 +8,14 @@
   smallest dt), step count, evaluation arrays (v_eval, rho_eval, p, wall state, maxima), the
   arrays each component lists in :meth:`warpsph.solver.Component.checkpoint_arrays`, the health
   checks' removed-particle flags, plus the series rows so far, the run loop's counters and the run's
-  options (as JSON: the ``saved`` ones of :class:`warpsph.config.RunOptions`).
+  options (as JSON: the ``saved`` ones of :class:`warpsph.config.RunOptions`), the health checks'
+  counts so far (:meth:`warpsph.sim.health.Health.host_state`) and the seconds spent stepping.
 
 Checkpoints are taken only at output times (``checkpoint_dt`` must be a whole multiple of
 ``output_dt``), because an extra event time would shorten the step that lands on it and change the
 trajectory. Each file is written under a temporary name and renamed, so a crash while saving
-leaves the previous checkpoint intact; the ``keep`` latest are kept.
+leaves the previous checkpoint intact (and the temporary file is no checkpoint:
+:func:`checkpoint_files`); the ``keep`` latest are kept.
 
 ``ws.resume("dir")`` rebuilds the run from the latest checkpoint and continues: on the CPU the
 result is bitwise identical to the uninterrupted run (``tests/sim/test_checkpoint.py``). Frame writers
@@ -36,6 +38,7 @@ import json
 import math
 import os
 import pickle
+import re
 import warnings
 
 import numpy as np
@@ -49,6 +52,15 @@ SOLVER_ARRAYS = ("clock", "steps", "v_eval", "rho_eval", "p", "wall_viscous_v", 
                  "fluid_ids")
 FIXED_ARGS = fixed_run_options()
 """The run options a resume may not change: they decide the steps taken (declared in RunOptions)."""
+_NAME = re.compile(r"checkpoint_\d{6}\.npz")
+
+
+def checkpoint_files(directory) -> list[str]:
+    """The complete checkpoint files in ``directory``, oldest first (none: []). A file a killed
+    save left under its temporary name is not one."""
+    directory = str(directory)
+    return sorted(p for p in glob.glob(os.path.join(directory, "checkpoint_*.npz"))
+                  if _NAME.fullmatch(os.path.basename(p)))
 
 
 def checkpoint_interval(checkpoint_dt, output_dt) -> int:
@@ -109,21 +121,29 @@ class Checkpointer:
         if k == 0 or k % self.every:
             return
         arrays = {name: arr.numpy() for name, arr in _device_arrays(solver, state_a, state_b, health).items()}
-        meta = {"rows": rows, "run_args": self.run_args, "output_index": k, "loop": dict(loop or {})}
+        meta = {"rows": rows, "run_args": self.run_args, "output_index": k, "loop": dict(loop or {}),
+                "health": health.host_state()}
         arrays["meta.json"] = np.frombuffer(json.dumps(meta).encode(), dtype=np.uint8)
         path = os.path.join(self.directory, f"checkpoint_{k:06d}.npz")
         tmp = path + ".tmp.npz"
         np.savez(tmp, **arrays)
         os.replace(tmp, path)
-        saved = sorted(glob.glob(os.path.join(self.directory, "checkpoint_*.npz")))
+        saved = checkpoint_files(self.directory)
         for old in saved[:-self.keep]:
             os.remove(old)
+
+
+def read_meta(path) -> dict:
+    """The JSON part of the checkpoint file ``path``: its series rows so far, the run's saved options
+    (``run_args``), the output index, the run loop's counters and the health checks' counts."""
+    with np.load(path) as data:
+        return json.loads(bytes(data["meta.json"]).decode())
 
 
 def load(directory, *, at: float | None = None) -> dict:
     """The latest checkpoint in ``directory`` (at or before time ``at``, when given), with its scene."""
     directory = str(directory)
-    files = sorted(glob.glob(os.path.join(directory, "checkpoint_*.npz")))
+    files = checkpoint_files(directory)
     if not files:
         raise ValueError(f"no checkpoint in {directory!r}: run with checkpoint={directory!r} and checkpoint_dt first")
     chosen = None
@@ -168,6 +188,7 @@ def restore(payload: dict, solver, state_a, state_b, health) -> tuple[list[dict]
         if src.shape[0] != arr.shape[0]:
             raise ValueError(f"checkpoint array {name} has {src.shape[0]} entries, the run {arr.shape[0]}")
         arr.assign(src)
+    health.restore_host_state(payload["meta"].get("health"))
     missing_device = payload["meta"].get("device_missing")
     if missing_device:
         warnings.warn(f"the checkpoint's run ran on device={missing_device!r}, which this machine lacks: it resumes "

@@ -22,7 +22,8 @@ class Result:
     """Final state in the scene's particle order: ``x``, ``v`` (n, dim), ``rho``, ``p`` (n,),
     ``kind`` (0 fluid, 1 wall)."""
     stats: dict[str, Any]
-    """particles, fluid_particles, wall_particles, steps, wall_seconds, setup_seconds, device, passes."""
+    """particles, fluid_particles, wall_particles, steps, wall_seconds (s spent stepping; a resumed
+    run's include those of its earlier sessions up to its checkpoint), setup_seconds, device, passes."""
     scene: Scene = field(repr=False, default=None)
     capsized_at: float | None = None
     """First time |roll| > 90 deg of a scene with a hull (s), else None."""

@@ -102,6 +102,8 @@ def run(scene: Scene, t_end: float, *, _restart: dict | None = None, **options) 
                                              fresh=_restart is None)
         recorder = Recorder(measure, health, saver)
         loop = recorder.restore(_restart, state_a, state_b) if _restart is not None else {}
+        # the seconds the steps before the checkpoint took, in the sessions before this one
+        earlier_seconds = float(loop.get("wall_seconds", 0.0))
         launcher = Launcher(solver, state_a, state_b, device=device, block=opts.block, graph=opts.graph,
                             reorder_every=opts.reorder_every, last_reorder=int(loop.get("last_reorder", 0)))
         recorder.open_csv(opts.csv)
@@ -115,21 +117,25 @@ def run(scene: Scene, t_end: float, *, _restart: dict | None = None, **options) 
         def result() -> Result:
             return assemble(scene, solver, state_a, recorder.rows, device=device, health=health, dt_fixed=opts.dt,
                             resumed_from=None if _restart is None else float(_restart["meta"]["rows"][-1]["t"]),
-                            wall_seconds=time.perf_counter() - start, setup_seconds=setup_seconds,
+                            wall_seconds=earlier_seconds + time.perf_counter() - start, setup_seconds=setup_seconds,
                             provenance=origin)
+
+        def counters() -> dict:
+            # what a checkpoint keeps of the loop: the launcher's counters and the stepping seconds so far
+            return {**launcher.counters(), "wall_seconds": earlier_seconds + time.perf_counter() - start}
 
         progress = Progress(opts.progress, opts.t_end)
         start = time.perf_counter()
         try:
             if _restart is None:
-                recorder.record(state_a, state_b, launcher.counters())
+                recorder.record(state_a, state_b, counters())
             frames.write(solver, state_a, recorder.rows)
             schedule = Schedule(opts.t_end, opts.output_dt, frames.dts, outputs_done=len(recorder.rows),
                                 t_now=recorder.rows[-1]["t"])
             for event in schedule:
                 launcher.advance_to(event.t, progress)
                 if event.output:
-                    recorder.record(state_a, state_b, launcher.counters())
+                    recorder.record(state_a, state_b, counters())
                 frames.write(solver, state_a, recorder.rows, event.frames)
         except SimulationError as err:
             err.result = result()

@@ -224,6 +224,24 @@ class Health:
         return {"health.parked": self.parked, "health.counts": self.counts,
                 "health.compartment": self.compartments.current}
 
+    def host_state(self) -> dict:
+        """What the checks count on the host (JSON values): the failed outputs by check, the first
+        failure's message and each batch member's failures. A checkpoint saves it, so that a resumed
+        run goes on counting from there (``result.stats["health"]`` as the uninterrupted run's)."""
+        return {"failures": dict(self.failures), "first_failure": self.first_failure,
+                "member_failures": [dict(f) for f in self.member_failures]}
+
+    def restore_host_state(self, saved: dict | None):
+        """Take back :meth:`host_state` from a checkpoint (None, from a checkpoint written before it
+        was saved: the counts start afresh)."""
+        if not saved:
+            return
+        self.failures = {str(k): int(v) for k, v in saved.get("failures", {}).items()}
+        self.first_failure = saved.get("first_failure")
+        members = saved.get("member_failures") or []
+        if len(members) == self.n_members:
+            self.member_failures = [{str(k): int(v) for k, v in f.items()} for f in members]
+
     def check(self, state, row: dict) -> SimulationError | None:
         """Run the checks on ``state``; add the health series to ``row``; return the failure, if any."""
         s = self.solver

@@ -13,6 +13,7 @@ import sys
 import numpy as np
 
 from ...parallel import make_executor
+from ...runtime.resumable import add_checkpoint_arguments, checkpoint_dt_of
 from ...runtime.run import run
 from ..commands import (add_common, add_health, command, emit, physics_args, physics_kwargs, positive_float,
                         prepare_outputs, progress_line, run_kwargs, scene_physics, summary, sweep_outputs)
@@ -26,6 +27,8 @@ PHYSICS_DEFAULTS = scene_physics(ballast_ship)
 defaults); c0 is the reference's."""
 OUTPUT_DT = 0.02
 """Default interval of the ship's series (s): 50 outputs per second, some 30 per roll period."""
+CHECKPOINT_EVERY = 1.0
+"""Default simulated seconds between two checkpoints of ``ballast-sweep --checkpoint`` (whole outputs)."""
 CAPSIZE_NOTE = ("capsized_at: the first time (s) abs(roll) reaches 90 degrees, null when the hull did not capsize "
                 "before --t-end (a longer run may still capsize)")
 
@@ -137,6 +140,9 @@ def cmd_ballast_sweep(argv):
     add_common(p, t_end=10.0, dx=0.01, kind="sweep", output_dt_help=f"default {OUTPUT_DT}",
                csv_help="the table, a row per run as it ends (default OUT/ballast_table.csv)", usd_fields="{case}, {H}")
     _ship_args(p)
+    add_checkpoint_arguments(p, every=CHECKPOINT_EVERY, output_dt=f"--output-dt, default {OUTPUT_DT} s",
+                             runs="DIR/case<C>_H<H>", note="Not with --batch. A resumed run's USD stage and fig. 11 "
+                             "snapshots start at the resume time")
     physics_args(p, defaults=PHYSICS_DEFAULTS)
     a = p.parse_args(argv)
 
@@ -159,9 +165,16 @@ def cmd_ballast_sweep(argv):
         raise ValueError("--jobs and --scheduler exclude each other: the cluster at --scheduler has its own workers")
     if a.batch < 0:
         raise ValueError(f"--batch {a.batch} must be a number of ships run together (0 or 1: one by one)")
+    if a.batch > 1 and a.checkpoint:
+        raise ValueError(f"--batch {a.batch} excludes --checkpoint: a batched run has no checkpoints; run the ships "
+                         "one by one to checkpoint them")
     if a.batch > 1 and (a.scheduler or a.jobs > 1):
         raise ValueError(f"--batch {a.batch} excludes --jobs and --scheduler: a batch runs its ships together in this "
                          "process; give one of them")
+    checkpointing = {}
+    if a.checkpoint:
+        checkpointing = dict(checkpoint=a.checkpoint,
+                             checkpoint_dt=checkpoint_dt_of(a, a.output_dt or OUTPUT_DT, CHECKPOINT_EVERY))
     executor = None
     if a.scheduler or a.jobs > 1:
         executor = make_executor(a.scheduler or a.jobs, device=a.device)
@@ -170,7 +183,7 @@ def cmd_ballast_sweep(argv):
                               csv=table, series_dir=os.path.join(a.out, "runs"), scene_kwargs=scene_kwargs,
                               snapshots=snaps, executor=executor, echo=echo, time_budget=a.time_budget, cfl=a.cfl,
                               progress=not a.quiet, batch=a.batch if a.batch > 1 else 0, health=a.health,
-                              resume=not a.force, **usd)
+                              resume=not a.force, **usd, **checkpointing)
     finally:
         if executor:
             executor.close()

@@ -23,6 +23,7 @@ from ...io.paths import per_run_paths
 from ...parallel import executor_for
 from ...runtime.provenance import provenance, read_result, write_result
 from ...runtime.result import failed_outputs, failures_by_check
+from ...runtime.resumable import run_resumable
 from ...runtime.run import run
 from ...runtime.sweep import sweep
 from ...runtime.sweep import write_table as write_rows
@@ -98,12 +99,20 @@ class _Snapshots:
 
 def run_ballast(case: int, H: float, dx: float | None = None, device: str = "cpu", *, t_end: float = 10.0,
                 output_dt: float = 0.02, scene_kwargs: dict | None = None, series_csv: str | None = None,
-                snapshot_dt: float | None = None, stats_json: str | None = None, **run_kwargs) -> BallastRun:
-    """One ballast-ship run; ``snapshot_dt`` keeps particle snapshots, ``stats_json`` writes the row and stats."""
+                snapshot_dt: float | None = None, stats_json: str | None = None, checkpoint: str | None = None,
+                checkpoint_dt: float | None = None, **run_kwargs) -> BallastRun:
+    """One ballast-ship run; ``snapshot_dt`` keeps particle snapshots, ``stats_json`` writes the row and stats.
+    ``checkpoint``: the run's checkpoint folder, saved every ``checkpoint_dt`` s of simulated time (a
+    whole multiple of ``output_dt``): a run killed and started again continues from its latest checkpoint
+    (:func:`warpsph.runtime.resumable.run_resumable`; its snapshots then start at the resume time)."""
 
     scene = ballast_ship(case=case, H=H, dx=dx, **(scene_kwargs or {}))
     writers = [_Snapshots(snapshot_dt)] if snapshot_dt else []
-    res = run(scene, t_end=t_end, device=device, output_dt=output_dt, csv=series_csv, writers=writers, **run_kwargs)
+    kw = dict(device=device, output_dt=output_dt, csv=series_csv, writers=writers, **run_kwargs)
+    if checkpoint:
+        res = run_resumable(scene, t_end, checkpoint=checkpoint, checkpoint_dt=checkpoint_dt, **kw)
+    else:
+        res = run(scene, t_end=t_end, **kw)
     record = _record(case, H, scene, res, writers[0].frames if writers else {})
     if stats_json:
         write_result(stats_json, {"row": record.row, "stats": record.stats}, provenance=res.provenance)
@@ -191,7 +200,7 @@ def ballast(cases=(1, 2, 3), Hs=(0.25, 0.375, 0.5, 0.625), dx: float | None = No
             t_end: float = 10.0, output_dt: float = 0.02, csv: str | None = None, series_dir: str | None = None,
             scene_kwargs: dict | None = None, snapshots: dict | None = None, executor=None, echo=None,
             time_budget: float | None = None, usd: str | None = None, batch: int = 0, resume: bool = False,
-            **run_kwargs) -> BallastSweep:
+            checkpoint: str | None = None, checkpoint_dt: float | None = None, **run_kwargs) -> BallastSweep:
     """The ballast ship for every case in ``cases`` and every H in ``Hs`` (m).
 
     ``dx`` (m, default the reference 0.01); ``scene_kwargs`` go to
@@ -211,10 +220,19 @@ def ballast(cases=(1, 2, 3), Hs=(0.25, 0.375, 0.5, 0.625), dx: float | None = No
     whose health check fails is listed in ``failures``); 0 or 1: one by one. Not with ``executor``
     or ``usd``. ``resume``: a run whose stats in ``series_dir`` are complete (with their provenance)
     and whose series are there is read back instead of run again (without its snapshots), so that
-    the same sweep run again goes on where it stopped.
+    the same sweep run again goes on where it stopped. ``checkpoint``: a folder holding one checkpoint
+    folder per run, ``case<C>_H<H>``, saved every ``checkpoint_dt`` s of simulated time (a whole multiple of
+    ``output_dt``), so that a run cut short (the process killed) continues from its latest checkpoint when
+    the sweep is run again (:func:`run_ballast`); the checkpoints stay when the runs end. Not with ``batch``.
     """
     if isinstance(batch, bool) or not isinstance(batch, int) or batch < 0:
         raise ValueError(f"batch={batch!r} must be a number of ships run together (0 or 1: one by one)")
+    if batch > 1 and checkpoint:
+        raise ValueError(f"batch={batch} with checkpoint={checkpoint!r}: a batched run has no checkpoints; run the "
+                         "ships one by one (batch=0) to checkpoint them")
+    if checkpoint and not checkpoint_dt:
+        raise ValueError(f"checkpoint={checkpoint!r} needs checkpoint_dt: the interval (s) between two checkpoints, "
+                         f"a whole multiple of output_dt = {output_dt:g} s")
     if batch > 1 and (executor is not None or usd):
         raise ValueError(f"batch={batch} with {'executor' if executor is not None else 'usd'}: a batch runs its ships "
                          "in this process as one scene (no stage per ship); leave one of them out")
@@ -236,7 +254,9 @@ def ballast(cases=(1, 2, 3), Hs=(0.25, 0.375, 0.5, 0.625), dx: float | None = No
         return dict(case=c, H=h, dx=dx, device=device, t_end=t_end, output_dt=output_dt, scene_kwargs=scene_kwargs,
                     series_csv=stem + ".csv" if stem else None, stats_json=stem + ".json" if stem else None,
                     snapshot_dt=next((dt for (cc, hh), dt in snapshots.items() if cc == c and abs(hh - h) < 1e-9),
-                                     None), **({"usd": stages[(c, h)]} if stages else {}), **run_kwargs)
+                                     None), **({"usd": stages[(c, h)]} if stages else {}),
+                    **({"checkpoint": os.path.join(checkpoint, f"case{c}_H{h:g}"), "checkpoint_dt": checkpoint_dt}
+                       if checkpoint else {}), **run_kwargs)
 
     # the runs whose outcome the paper states most sharply first, so a cut-short sweep keeps them
     pairs = sorted(((c, h) for h in Hs for c in cases), key=lambda p: (-p[1], p[0]))
