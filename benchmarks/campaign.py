@@ -161,7 +161,7 @@ def issue25(root: str) -> list[Job]:
                         note="the tank's defaults (wall_contact 0.01); 12 min at omega 4, longer periods cost more"))
     # item 7 in the tank itself: the first sloshing mode of the paper's tank at rest, free, with each scheme
     # (benchmarks/waves_decay.py --case anti-roll), and the forced sweep around resonance with the wave scheme
-    for variant in ("base", "wendland_h2.0_alpha0", "wendland_h2.0"):
+    for variant in ("base", "wendland_h2.0_alpha0", "wendland_h2.0", "wendland_h1.5_alpha0"):
         for dx, est in ((0.006, 1), (0.004, 4), (0.002, 20)):
             jobs.append(Job(f"tank_scheme_decay_{variant}_dx{_g(dx)}", "anti_roll_decay",
                             [PY, "benchmarks/waves_decay.py", "--case", "anti-roll", "--dx", _g(dx), "--variants",
@@ -175,6 +175,18 @@ def issue25(root: str) -> list[Job]:
                          "--progress", "--out", f"{root}/{wave_sweep}"] + wave_scheme[:-2],
                         f"{wave_sweep}/runs/sweep_omega{_g(w)}_dx0.004.json", 2,
                         note="the wave scenes' scheme on the tank (its other defaults kept)"))
+    # the forced tank around its crossing with the two candidates that might hold a violent tank's walls: Wendland C2
+    # at h = 2 dx with alpha 0.01 (SPHERIC 10: 8 outputs with a particle inside a wall against alpha 0's 3,512) and
+    # at h = 1.5 dx with alpha 0 (its kernel's gradient peaks nearer: 1 dx against 1.33 dx)
+    for tag, flags in (("a0.01", ["--kernel", "wendland_c2", "--h-factor", "2", "--alpha", "0.01"]),
+                       ("h1.5_a0", ["--kernel", "wendland_c2", "--h-factor", "1.5", "--alpha", "0"])):
+        study = f"sloshing_wendland_{tag}_dx0.004"
+        for w in (3.5, 3.75, 4.0, 4.25, 4.5):
+            jobs.append(Job(f"tank_scheme_sweep_{tag}_omega{_g(w)}_dx0.004", study,
+                            [PY, "benchmarks/sloshing_gpu.py", "--device", "cpu", "--dx", "0.004", "--omega", _g(w),
+                             "--periods", "5", "--skip", "timing,convergence", "--budget-s", "1e9", "--no-figures",
+                             "--progress", "--out", f"{root}/{study}"] + flags,
+                            f"{study}/runs/sweep_omega{_g(w)}_dx0.004.json", 2))
     for dx, Hs, est in ((0.02, (0.25, 0.375, 0.5, 0.625), 22), (0.014, (0.5, 0.625), 61)):
         study = f"ship_deep_dx{_g(dx)}"
         for H in Hs:
@@ -195,15 +207,21 @@ ISSUE25_FIRST = [
     "ren_dx0.02", "ren_dx0.014", "ren_dx0.01", "hadzic_dx0.0125", "spheric10_dx0.005", "spheric9_water_dx0.01",
     "spheric9_water_dx0.01_wc0.01", "spheric10_dx0.008_wendland_h2_a0", "spheric9_water_dx0.01_wendland_h2_a0",
     "ren_contact0.01_dx0.02", "sloshing_omega4_dx0.002", "spheric10_dx0.0035", "spheric9_water_dx0.007",
-    # item 7's tank runs (started 2026-12-25 beside the two running jobs, by a second driver: --only tank_scheme)
+    # item 7's tank runs (started 2026-12-25 beside the two running jobs, by a second driver: --only tank_scheme);
+    # their dx 0.002 and 0.001 decays ran on an H200 the same day (docs/results/gpu_h200_2026-12-25), so the CPU's
+    # dx 0.002 decays come last, a cross-check
     "tank_scheme_decay_base_dx0.006", "tank_scheme_decay_wendland_h2.0_alpha0_dx0.006",
     "tank_scheme_decay_base_dx0.004", "tank_scheme_decay_wendland_h2.0_alpha0_dx0.004", "spheric10_dx0.008_c0_66.8",
     "tank_scheme_decay_wendland_h2.0_dx0.006", "tank_scheme_decay_wendland_h2.0_dx0.004",
     "spheric10_dx0.008_wendland_h2_a0.01", "ren_incident_dx0.02", "ren_incident_dx0.014",
     "spheric9_water_dx0.01_wendland_h2_a0.01",
+    "tank_scheme_sweep_a0.01_omega4_dx0.004", "tank_scheme_sweep_h1.5_a0_omega4_dx0.004",
+    "tank_scheme_decay_wendland_h1.5_alpha0_dx0.006", "tank_scheme_decay_wendland_h1.5_alpha0_dx0.004",
+    "tank_scheme_sweep_a0.01_omega3.75_dx0.004", "tank_scheme_sweep_a0.01_omega4.25_dx0.004",
+    "tank_scheme_sweep_h1.5_a0_omega3.75_dx0.004", "tank_scheme_sweep_h1.5_a0_omega4.25_dx0.004",
     "tank_scheme_sweep_omega4_dx0.004", "tank_scheme_sweep_omega3.5_dx0.004", "tank_scheme_sweep_omega3.75_dx0.004",
     "tank_scheme_sweep_omega4.25_dx0.004", "tank_scheme_sweep_omega2_dx0.004", "tank_scheme_sweep_omega8_dx0.004",
-    "tank_scheme_decay_base_dx0.002", "tank_scheme_decay_wendland_h2.0_alpha0_dx0.002",
+    "ren_incident_dx0.01",
     "sloshing_omega2_dx0.002",
     "sloshing_omega8_dx0.002", "spheric9_oil_dx0.01", "spheric9_glycerin_dx0.01", "hadzic_dx0.008",
     "spheric9_water_dx0.005", "ship_deep_case2_H0.5_dx0.014", "ship_deep_case2_H0.625_dx0.014",
