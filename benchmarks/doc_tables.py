@@ -1281,7 +1281,8 @@ def _sloshing_sweeps(csvs: tuple[str, ...], campaign: tuple[str, ...]) -> list[t
 
 
 SUMMARY_GROUPS = {"spheric10": S10_DEFAULTS, "spheric9": S9_DEFAULTS, "boxes": BOX_DEFAULTS, "waves": WAVE_RUNS,
-                  "sloshing": (SWEEP_CPU_006, SWEEP_CPU_004, SWEEP_GPU), "sloshing_campaign": SLOSH_CAMPAIGN,
+                  "sloshing": (SWEEP_CPU_006, SWEEP_CPU_004, SWEEP_GPU, SWEEP_GPU_0015),
+                  "sloshing_campaign": SLOSH_CAMPAIGN,
                   "ship": DEEP_GPUS, "ship_campaign": SHIP_CAMPAIGN}
 
 
@@ -1342,8 +1343,9 @@ SHIP_FINEST = _finest_study(_ship_studies(DEEP_GPUS, SHIP_CAMPAIGN))[0]
 
 
 @table("best_and_worst", S10_FINEST, S9_EMPTY, S9_FINEST, REN_FINEST, HADZIC_BOX_FINEST, CIEMITO_FINEST,
-       HADZIC_WAVES_FINEST, SWEEP_CPU_006, SWEEP_CPU_004, SWEEP_GPU, *SHIP_FINEST)
-def _best_and_worst(s10, s9_empty, s9, ren, hadzic_box, ciemito, hadzic_waves, slosh006, slosh004, slosh002, *ship):
+       HADZIC_WAVES_FINEST, SWEEP_CPU_006, SWEEP_CPU_004, SWEEP_GPU, SWEEP_GPU_0015, *SHIP_FINEST)
+def _best_and_worst(s10, s9_empty, s9, ren, hadzic_box, ciemito, hadzic_waves, slosh006, slosh004, slosh002,
+                    slosh0015, *ship):
     rows = []
     d = read_json(s10)
     imp = d["comparison"]["impacts"]
@@ -1384,15 +1386,18 @@ def _best_and_worst(s10, s9_empty, s9, ren, hadzic_box, ciemito, hadzic_waves, s
         def words(g):
             return _error_words(g["gauge"], g, "height_ratio", "height")
         rows.append([label, _run_words(source, d["dx"]), words(best), words(worst)])
-    sweeps = [_sweep(x) for x in (slosh006, slosh004, slosh002)]
-    gpu = sweeps[-1]
+    sweeps = [_sweep(x) for x in (slosh006, slosh004, slosh002, slosh0015)]
+    gpu = sweeps[2]   # the finest whole sweep
     low = min(gpu, key=lambda r: float(r["relative_residual_1"]))
     fails = sum(int(r["health_failures"] or 0) for r in gpu)
     rows.append(["Sloshing tank (no measured series here: against the paper's words)", _run_words(slosh002, 0.002),
                  f"eq. 17 residual {float(low['relative_residual_1']):.2f} at omega {float(low['omega']):g}; "
                  "B > A2 from 6.25 to 9.5 rad/s as the paper says",
                  "alpha1 = 90 deg at " + " / ".join(f"{crossing_90(x):.2f}" for x in sweeps)
-                 + f" rad/s at dx 0.006 / 0.004 / 0.002: not converged; {fails} failed outputs at dx 0.002"])
+                 + " rad/s at dx " + " / ".join(f"{float(x[0]['dx']):g}" for x in sweeps)
+                 + f" (the finest from {len(sweeps[-1])} frequencies around it): the last two "
+                 f"{abs(crossing_90(sweeps[-1]) - crossing_90(sweeps[-2])):.2f} rad/s apart; "
+                 f"{fails} failed outputs at dx {float(gpu[0]['dx']):g}"])
     ships = read_csv(ship[0]) if ship[0].endswith(".csv") else [read_json(x)["row"] for x in ship]
     capsized = [x for x in ships if x["capsized_at"] not in (None, "")]
     worst_ship = max(ships, key=lambda x: int(x["health_failures"] or 0))
