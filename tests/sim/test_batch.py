@@ -63,6 +63,36 @@ def test_damping_zone_moves_with_its_member():
     assert zones[1]["name"] == "s1/beach"
 
 
+def test_a_damping_zone_damps_its_own_member_only():
+    # a zone damps at beta_max beyond its x1 ("and beyond"): in a batch that must end at its member's
+    # edge. Until 2026-12-25 it did not: every member downstream of another's zone was damped at
+    # beta_max all over (the deep-flume ships of members 1 to 5 met no wave, their sea drained,
+    # issue 25 item 5). Two identical dam breaks, each with a zone at its far end: the same motion.
+    from warpsph.scene.batch import combine
+    from warpsph.features.damping import damping_zone
+
+    def tank():
+        b = ws.SceneBuilder(dim=2, dx=0.02, c0=10.0)
+        b.add_fluid_box((0.0, 0.0), (0.12, 0.16))
+        b.add_walls(box=((0.0, 0.0), (0.6, 0.3)), name="tank")
+        b.add_component(damping_zone(0.45, 0.6, name="beach"))
+        return b.build()
+    one = tank()
+    both = combine([one, tank()])
+    spans = [c.kwargs["reach"] for c in both.components if c.factory == "DampingZone"]
+    s0, s1 = both.batch.offsets
+    lo, hi = one.domain[0][0], one.domain[1][0]
+    # each reaches from the middle of the gap before its member to the middle of the gap after it
+    assert spans[0][0] < s0 + lo and s0 + hi < spans[0][1] < s1 + lo
+    assert spans[1][0] == pytest.approx(spans[0][1]) and spans[1][1] > s1 + hi
+    res = ws.run(both, t_end=0.15, device="cpu", dt=2e-4, output_dt=0.05, health="count")
+    n = both.batch.fluid_counts[0]
+    v = res.particles["v"][:both.n_fluid]
+    ke = [float(np.sum(v[k * n:(k + 1) * n] ** 2)) for k in range(2)]
+    assert ke[0] > 0.0
+    assert ke[1] == pytest.approx(ke[0], rel=1e-3)  # damped by member 0's zone it had 27 % of it
+
+
 def test_batch_refuses_a_component_that_declares_no_placement():
     # a feature that cannot say how its arguments move with a member is refused, not guessed
     b = ws.SceneBuilder(dim=2, dx=0.02, c0=10.0)

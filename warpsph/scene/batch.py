@@ -141,8 +141,11 @@ def combine(scenes: list[Scene], *, gap: float | None = None, offset: float | No
             if abs(elo[0]) >= 1e37:
                 elo[0] = shift[0] + lo[0]
             extent[pre + name] = (axis, elo, ehi)
-        comps.extend(spec.relocated(pre, shift) for spec in sc.components)
         lo_s, hi_s = lo + shift, hi + shift
+        # the member's own x range, to the middle of the gaps on either side: what a component that
+        # acts on a region without an end (placement "span") may reach
+        span = (float(lo_s[0]) - 0.5 * gap, float(hi_s[0]) + 0.5 * gap)
+        comps.extend(spec.relocated(pre, shift, span) for spec in sc.components)
         lo_all = lo_s if lo_all is None else np.minimum(lo_all, lo_s)
         hi_all = hi_s if hi_all is None else np.maximum(hi_all, hi_s)
     comps = merge_bodies(comps)

@@ -14,11 +14,14 @@ import numpy as np
 
 from ..config import PhysicsOptions
 
-PLACEMENTS = ("fixed", "name", "x", "point", "bodies")
+PLACEMENTS = ("fixed", "name", "x", "point", "bodies", "span")
 """How a component argument moves when its scene is copied into a batch (see
 :attr:`ComponentSpec.placement`): unchanged, a name that takes the member's prefix, an x coordinate
-(m), a point (x, y[, z]) shifted with the member, or a list of rigid-body dicts
-(:meth:`warpsph.SceneBuilder.add_rigid_body`, see :func:`relocate_bodies`)."""
+(m), a point (x, y[, z]) shifted with the member, a list of rigid-body dicts
+(:meth:`warpsph.SceneBuilder.add_rigid_body`, see :func:`relocate_bodies`), or an x range (lo, hi)
+(m) that the batch bounds by its member's own x range (``None`` or absent: the member's range; see
+:meth:`ComponentSpec.relocated`), for a feature that acts on whatever fluid lies in a region without
+an end (a damping zone's full rate beyond its ``x1``), which must not reach into the next member."""
 
 
 def relocate_bodies(bodies: list[dict], prefix: str, shift: np.ndarray) -> list[dict]:
@@ -44,6 +47,17 @@ def relocate_bodies(bodies: list[dict], prefix: str, shift: np.ndarray) -> list[
     return out
 
 
+def _bounded_span(val, shift: np.ndarray, span) -> tuple[float, float] | None:
+    """An x range (lo, hi) (m, or None: unbounded) moved by ``shift`` and bounded by ``span``."""
+    if val is not None:
+        val = (float(val[0]) + float(shift[0]), float(val[1]) + float(shift[0]))
+    if span is None:
+        return val
+    if val is None:
+        return (float(span[0]), float(span[1]))
+    return (max(val[0], float(span[0])), min(val[1], float(span[1])))
+
+
 @dataclass
 class ComponentSpec:
     """A feature a scene declares (a moving wall, a rigid body, a damping zone...).
@@ -63,9 +77,11 @@ class ComponentSpec:
     """For each argument, how it moves when the scene joins a batch (:func:`warpsph.scene.batch.combine`):
     one of :data:`PLACEMENTS`. None: the component cannot be batched (the batch refuses it)."""
 
-    def relocated(self, prefix: str, shift: np.ndarray) -> "ComponentSpec":
+    def relocated(self, prefix: str, shift: np.ndarray, span: tuple[float, float] | None = None) -> "ComponentSpec":
         """The spec of this feature in a copy of its scene moved by ``shift`` (m, (3,)) whose names
-        take ``prefix`` (a batch member), by the declared :attr:`placement` of every argument."""
+        take ``prefix`` (a batch member), by the declared :attr:`placement` of every argument.
+        ``span`` (m): the member's own x range (lo, hi) in the batch, which bounds every "span"
+        argument (given or not: one absent or None becomes ``span``); None leaves them shifted only."""
         what = f"component {self.module}.{self.factory}"
         if self.placement is None:
             raise NotImplementedError(f"{what} cannot join a batch yet: it declares no placement of its arguments "
@@ -86,8 +102,13 @@ class ComponentSpec:
                 kw[key] = q
             elif how == "bodies":
                 kw[key] = relocate_bodies(val, prefix, shift)
+            elif how == "span":
+                kw[key] = _bounded_span(val, shift, span)
             else:
                 kw[key] = val
+        for key, how in self.placement.items():
+            if how == "span" and key not in kw and span is not None:
+                kw[key] = _bounded_span(None, shift, span)
         return dataclasses.replace(self, kwargs=kw)
 
 

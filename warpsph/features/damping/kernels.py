@@ -28,10 +28,16 @@ def damp_velocities(
     x0: float,
     x1: float,
     beta_max: float,
+    reach_lo: float,
+    reach_hi: float,
     v: wp.array(dtype=wp.vec3),
 ):
-    """Relax the velocity of fluid particle i towards zero at the rate beta(x_i)."""
+    """Relax the velocity of fluid particle i towards zero at the rate beta(x_i), if reach_lo <= x_i <= reach_hi
+    (a batch member's own x range: the rate beyond x1 must not reach the next member's fluid)."""
     i = wp.tid()
-    beta = damping_rate(x[i][0], x0, x1, beta_max)
+    xi = x[i][0]
+    if xi < reach_lo or xi > reach_hi:
+        return
+    beta = damping_rate(xi, x0, x1, beta_max)
     if beta > 0.0:
         v[i] = v[i] / (1.0 + float(clock[DT]) * beta)
