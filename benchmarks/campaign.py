@@ -220,10 +220,11 @@ ISSUE25_FIRST = [
     "tank_scheme_sweep_a0.01_omega3.75_dx0.004", "tank_scheme_sweep_a0.01_omega4.25_dx0.004",
     "tank_scheme_sweep_h1.5_a0_omega3.75_dx0.004", "tank_scheme_sweep_h1.5_a0_omega4.25_dx0.004",
     "tank_scheme_sweep_omega4_dx0.004", "tank_scheme_sweep_omega3.5_dx0.004", "tank_scheme_sweep_omega3.75_dx0.004",
-    "tank_scheme_sweep_omega4.25_dx0.004", "tank_scheme_sweep_omega2_dx0.004", "tank_scheme_sweep_omega8_dx0.004",
-    "ren_incident_dx0.01",
-    "sloshing_omega2_dx0.002",
-    "sloshing_omega8_dx0.002", "spheric9_oil_dx0.01", "spheric9_glycerin_dx0.01", "hadzic_dx0.008",
+    "tank_scheme_sweep_omega4.25_dx0.004",
+    # item 1's other liquids before the cross-checks: their first resolution
+    "spheric9_oil_dx0.01", "spheric9_glycerin_dx0.01", "hadzic_dx0.008",
+    "tank_scheme_sweep_omega2_dx0.004", "tank_scheme_sweep_omega8_dx0.004", "ren_incident_dx0.01",
+    "sloshing_omega2_dx0.002", "sloshing_omega8_dx0.002",
     "spheric9_water_dx0.005", "ship_deep_case2_H0.5_dx0.014", "ship_deep_case2_H0.625_dx0.014",
     "ship_deep_case1_H0.625_dx0.014", "spheric9_oil_dx0.007", "spheric9_glycerin_dx0.007",
 ]
