@@ -587,38 +587,9 @@ def _throughput_ballast_cpu(source):
 DEEP_GPU = f"{RESULTS}/gpu_h100_2026-12-22_graph_fix/deep_flume_dx0.02/ballast_table.csv"
 DEEP_GPU_014 = f"{RESULTS}/gpu_h200_2026-12-25/deep_flume_dx0.014/ballast_table.csv"
 """Cases 1-3 at H = 0.5 and 0.625 m only (issue 25 item 5's finer runs), one H200."""
-DEEP_GPUS = (DEEP_GPU, DEEP_GPU_014)
-
-
-@table("ballast_deep_flume_gpu_dx0.02", DEEP_GPU)
-def _ballast_deep(source):
-    rows = []
-    for r in sorted(read_csv(source), key=lambda r: (int(r["case"]), float(r["H"]))):
-        cap = r["capsized_at"]
-        rows.append([r["case"], f"{float(r['H']):g}", f(r["max_roll_deg"], 1), f(cap, 2) if cap else "no",
-                     f(r["final_roll_deg"], 1), f(r["max_heave"], 3), f(r["max_sway"], 3), n(r["fluid_particles"]),
-                     n(r["steps"]), _health(r)])
-    return md(["case", "H (m)", "largest abs(roll) (deg)", "capsized at (s)", "roll at the end (deg)",
-               "largest heave (m)", "largest sway (m)", "fluid", "steps", "failed outputs (checks)"], rows)
-
-
-
-@table("ballast_deep_flume_by_dx", DEEP_GPU, DEEP_GPU_014)
-def _ballast_deep_by_dx(coarse, fine):
-    """The runs of the finer study beside the same case and H of the coarser (issue 25 item 5's error bars)."""
-    by = {(r["case"], float(r["H"])): r for r in read_csv(coarse)}
-    rows = []
-    for r in sorted(read_csv(fine), key=lambda r: (int(r["case"]), float(r["H"]))):
-        c = by.get((r["case"], float(r["H"])))
-        def words(x):
-            cap = x["capsized_at"]
-            return (f"capsized at {float(cap):.2f} s" if cap else
-                    f"largest {float(x['max_roll_deg']):.1f} deg, at the end {float(x['final_roll_deg']):.1f} deg")
-        rows.append([r["case"], f"{float(r['H']):g}", words(c) if c else "-", words(r),
-                     f"{_health(c)} / {_health(r)}" if c else _health(r)])
-    dx = [f"{float(read_csv(x)[0]['dx']):g}" for x in (coarse, fine)]
-    return md(["case", "H (m)", f"roll, dx {dx[0]}", f"roll, dx {dx[1]}",
-               f"failed outputs (checks), dx {dx[0]} / {dx[1]}"], rows)
+DEEP_GPUS: tuple[str, ...] = ()
+"""The GPUs' deep-flume studies the tables read: none since 2026-12-25. DEEP_GPU and DEEP_GPU_014 ran batched
+before e305b98, whose damping zones damped every member after the first (docs/results/SUPERSEDED.md)."""
 
 
 COUPLED = f"{RESULTS}/ballast_coupled_2026-12-19/coupled_dx0.01.json"
@@ -1339,7 +1310,8 @@ REN_FINEST = _finest(BOX_DEFAULTS, _experiment_is("ren"))
 HADZIC_BOX_FINEST = _finest(BOX_DEFAULTS, _experiment_is("hadzic"))
 CIEMITO_FINEST = _finest(WAVE_RUNS, _experiment_is("ciemito"))
 HADZIC_WAVES_FINEST = _finest(WAVE_RUNS, _experiment_is("hadzic"))
-SHIP_FINEST = _finest_study(_ship_studies(DEEP_GPUS, SHIP_CAMPAIGN))[0]
+SHIP_STUDIES = _ship_studies(DEEP_GPUS, SHIP_CAMPAIGN)
+SHIP_FINEST = _finest_study(SHIP_STUDIES)[0] if SHIP_STUDIES else ()
 
 
 @table("best_and_worst", S10_FINEST, S9_EMPTY, S9_FINEST, REN_FINEST, HADZIC_BOX_FINEST, CIEMITO_FINEST,
@@ -1398,10 +1370,15 @@ def _best_and_worst(s10, s9_empty, s9, ren, hadzic_box, ciemito, hadzic_waves, s
                  + f" (the finest from {len(sweeps[-1])} frequencies around it): the last two "
                  f"{abs(crossing_90(sweeps[-1]) - crossing_90(sweeps[-2])):.2f} rad/s apart; "
                  f"{fails} failed outputs at dx {float(gpu[0]['dx']):g}"])
+    if not ship:
+        rows.append(["Ballast ship, deep flume (against the paper's statements, ballast.md)", "no valid run yet",
+                     "-", "the batched GPU studies (dx 0.02, 0.014) ran with damping zones that damped every member "
+                     "after the first (superseded); the CPU campaign's unbatched runs are queued"])
+        return md(["case", "finest run here", "best quantity", "worst quantity"], rows)
     ships = read_csv(ship[0]) if ship[0].endswith(".csv") else [read_json(x)["row"] for x in ship]
     capsized = [x for x in ships if x["capsized_at"] not in (None, "")]
     worst_ship = max(ships, key=lambda x: int(x["health_failures"] or 0))
-    resolutions = len({float(x[1][0]["dx"]) for x in _ship_studies(DEEP_GPUS, SHIP_CAMPAIGN)})
+    resolutions = len({float(x[1][0]["dx"]) for x in SHIP_STUDIES})
     rows.append(["Ballast ship, deep flume (against the paper's statements, ballast.md)",
                  _run_words(ship[0], float(ships[0]["dx"])),
                  "; ".join(f"case {x['case']} H {float(x['H']):g} capsizes at {float(x['capsized_at']):.2f} s"

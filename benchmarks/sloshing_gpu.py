@@ -55,6 +55,15 @@ def write_sweep_table(runs_dir, path):
         for row in rows:
             wr.writerow({k: ("" if v is None else v) for k, v in row.items()})
     os.replace(tmp, path)
+    # the table and the series beside it are companions of the run files, which carry the provenance
+    companion = os.path.join(os.path.dirname(path), "provenance.json")
+    if not os.path.exists(companion):
+        import json
+        with open(companion, "w") as f:
+            json.dump(dict(recorded=True, companion_of=[os.path.relpath(os.path.join(runs_dir, "sweep_omega<omega>_dx<dx>.json"),
+                                                                        os.path.dirname(path))],
+                           note="sweep.csv and series/ are the rows and series of the runs whose JSON files carry "
+                                "their provenance (one per frequency, written by benchmarks/sloshing_gpu.py)"), f, indent=1)
 
 
 def _print_row(prefix, r):

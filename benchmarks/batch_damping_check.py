@@ -1,4 +1,9 @@
-"""Investigation of the deep-flume drain (issue 25 item 5): flap motion of batch members, escapees."""
+"""The deep-flume drain of issue 25 item 5: a batch of ships run with the damping zones as before e305b98
+('old': beta_max beyond x1, over every member downstream) and as fixed; per member the flap against its
+prescribed rotation, eta_2 and heave every 0.5 s, the particles outside its tank (docs/results/gpu_h100_2026-12-25_batch_damping/).
+
+    OUT=DIR python3 benchmarks/batch_damping_check.py cuda:0 ships_old,ships_fixed [small]
+"""
 import json, math, os, sys, time
 import numpy as np
 import warpsph as ws
