@@ -894,20 +894,35 @@ def _anti_roll_decay(*sources):
                "steps", "wall s", "failed outputs", "device"], rows)
 
 
-SLOSH_WAVE_SCHEME = tuple(sorted((str(p.relative_to(ROOT)) for p in
-                                  ROOT.glob(f"{CAMPAIGN}/sloshing_wave_scheme_dx0.004/runs/sweep_omega*_dx0.004.json")),
-                                 key=lambda p: float(re.search(r"omega([0-9.]+)_dx", p).group(1))))
+def _omega_runs(folder: str) -> tuple[str, ...]:
+    """The campaign's per-omega run files of a sloshing study folder, by omega."""
+    return tuple(sorted((str(p.relative_to(ROOT)) for p in ROOT.glob(f"{CAMPAIGN}/{folder}/runs/sweep_omega*.json")),
+                        key=lambda p: float(re.search(r"omega([0-9.]+)_dx", p).group(1))))
 
 
-@table("sloshing_wave_scheme", *SLOSH_WAVE_SCHEME, *WAVE_SWEEPS_GPU, SWEEP_CPU_004, SWEEP_GPU, SWEEP_GPU_0015)
+SLOSH_WAVE_SCHEME = _omega_runs("sloshing_wave_scheme_dx0.004")
+SLOSH_WENDLAND_A001 = _omega_runs("sloshing_wendland_a0.01_dx0.004")
+SLOSH_WENDLAND_H15 = _omega_runs("sloshing_wendland_h1.5_a0_dx0.004")
+
+
+@table("sloshing_wave_scheme", *SLOSH_WAVE_SCHEME, *SLOSH_WENDLAND_A001, *SLOSH_WENDLAND_H15, *WAVE_SWEEPS_GPU,
+       SWEEP_CPU_004, SWEEP_GPU, SWEEP_GPU_0015)
 def _sloshing_wave_scheme(*sources):
-    """The forced tank with the wave scenes' scheme beside the tanks' scheme, at each dx run, around the
-    crossing: A1 / alpha1 per omega, then each sweep's 90-degree crossing and failed outputs."""
-    k = len(SLOSH_WAVE_SCHEME)
-    cpu_runs, gpu_wave, tank = sources[:k], sources[k:k + len(WAVE_SWEEPS_GPU)], sources[k + len(WAVE_SWEEPS_GPU):]
+    """The forced tank with the wave scenes' scheme (and two middle candidates) beside the tanks' scheme, at
+    each dx run, around the crossing: A1 / alpha1 per omega, then each sweep's 90-degree crossing and failed
+    outputs."""
+    k1, k2, k3 = len(SLOSH_WAVE_SCHEME), len(SLOSH_WENDLAND_A001), len(SLOSH_WENDLAND_H15)
+    cpu_runs = sources[:k1]
+    a001, h15 = sources[k1:k1 + k2], sources[k1 + k2:k1 + k2 + k3]
+    rest = sources[k1 + k2 + k3:]
+    gpu_wave, tank = rest[:len(WAVE_SWEEPS_GPU)], rest[len(WAVE_SWEEPS_GPU):]
     sweeps = []   # (label, rows by omega)
     if cpu_runs:
         sweeps.append(("wave scheme, dx 0.004 (CPU)", [read_json(x) for x in cpu_runs]))
+    if a001:
+        sweeps.append(("Wendland h 2 dx, alpha 0.01, dx 0.004 (CPU)", [read_json(x) for x in a001]))
+    if h15:
+        sweeps.append(("Wendland h 1.5 dx, alpha 0, dx 0.004 (CPU)", [read_json(x) for x in h15]))
     for x in gpu_wave:
         rows = _sweep(x)
         sweeps.append((f"wave scheme, dx {float(rows[0]['dx']):g} ({_device_words(rows[0]['device'])})", rows))
@@ -915,7 +930,7 @@ def _sloshing_wave_scheme(*sources):
         rows = _sweep(x)
         sweeps.append((f"tanks' scheme, dx {float(rows[0]['dx']):g} ({_device_words(rows[0]['device'])})", rows))
     by = [{round(float(r["omega"]), 4): r for r in rows} for _, rows in sweeps]
-    omegas = sorted({w for label, rows in sweeps if label.startswith("wave") for w in
+    omegas = sorted({w for label, rows in sweeps if not label.startswith("tanks'") for w in
                      (round(float(r["omega"]), 4) for r in rows)})
     body = []
     for w in omegas:
