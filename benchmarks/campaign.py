@@ -117,6 +117,17 @@ def issue25(root: str) -> list[Job]:
                     [PY, "benchmarks/spheric9.py", "--device", "cpu", "--liquid", "water", "--dx", "0.01", "--t-end",
                      "31.5", "--health", "count", "--progress", "--out", f"{root}/spheric9"] + wave_kernel_a001,
                     "spheric9/spheric9_water_dx0.01_wendland_h2_a0.01.json", 20))
+    # and the candidate that damps the tank's free mode as little as alpha 0 at h = 2 dx with fewer failures in the
+    # forced tank (Wendland C2 at h = 1.5 dx, alpha 0; its kernel gradient peaks nearer, 1 dx against 1.33 dx)
+    wave_kernel_h15 = ["--kernel", "wendland_c2", "--h-factor", "1.5", "--alpha", "0", "--tag", "_wendland_h1.5_a0"]
+    jobs.append(Job("spheric10_dx0.008_wendland_h1.5_a0", "spheric10",
+                    [PY, "benchmarks/spheric10.py", "--device", "cpu", "--dx", "0.008", "--health", "count",
+                     "--progress", "--out", f"{root}/spheric10"] + wave_kernel_h15,
+                    "spheric10/spheric10_dx0.008_wendland_h1.5_a0.json", 8))
+    jobs.append(Job("spheric9_water_dx0.01_wendland_h1.5_a0", "spheric9",
+                    [PY, "benchmarks/spheric9.py", "--device", "cpu", "--liquid", "water", "--dx", "0.01", "--t-end",
+                     "31.5", "--health", "count", "--progress", "--out", f"{root}/spheric9"] + wave_kernel_h15,
+                    "spheric9/spheric9_water_dx0.01_wendland_h1.5_a0.json", 20))
     jobs.append(Job("spheric10_dx0.008_wendland_h2_a0", "spheric10",
                     [PY, "benchmarks/spheric10.py", "--device", "cpu", "--dx", "0.008", "--health", "count",
                      "--progress", "--out", f"{root}/spheric10"] + wave_scheme,
@@ -219,6 +230,7 @@ ISSUE25_FIRST = [
     "tank_scheme_decay_wendland_h1.5_alpha0_dx0.006", "tank_scheme_decay_wendland_h1.5_alpha0_dx0.004",
     "tank_scheme_sweep_a0.01_omega3.75_dx0.004", "tank_scheme_sweep_a0.01_omega4.25_dx0.004",
     "tank_scheme_sweep_h1.5_a0_omega3.75_dx0.004", "tank_scheme_sweep_h1.5_a0_omega4.25_dx0.004",
+    "spheric10_dx0.008_wendland_h1.5_a0", "spheric9_water_dx0.01_wendland_h1.5_a0",
     "tank_scheme_sweep_omega4_dx0.004", "tank_scheme_sweep_omega3.5_dx0.004", "tank_scheme_sweep_omega3.75_dx0.004",
     "tank_scheme_sweep_omega4.25_dx0.004",
     # item 1's other liquids before the cross-checks: their first resolution

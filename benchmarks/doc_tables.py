@@ -855,7 +855,8 @@ def _sloshing_cpu_check(*sources):
 
 TANK_SCHEMES = {"base": "the tanks' (cubic spline, h 1.3 dx, alpha 0.01)",
                 "wendland_h2.0_alpha0": "the waves' (Wendland C2, h 2 dx, alpha 0)",
-                "wendland_h2.0": "Wendland C2, h 2 dx, alpha 0.01"}
+                "wendland_h2.0": "Wendland C2, h 2 dx, alpha 0.01",
+                "wendland_h1.5_alpha0": "Wendland C2, h 1.5 dx, alpha 0"}
 """benchmarks/waves_decay.py's variant names of the anti-roll tank's runs, in words."""
 
 
