@@ -30,12 +30,12 @@ with graphs off, each measured as its study measures it and compared with the sa
   is judged against one CPU run within two sd of their difference (10 %, 3 deg), and the
   ``ensemble`` row judges the means of the six ways of each device within 2 % and 1 deg, and
   within two standard errors (the defect moved A1 by -56 %);
-- ``ship``: the ballast ship, case 2, H = 0.375 m, in the deep flume, dx = 0.04 m (thickened walls),
-  20 s: the roll's rms about its mean after 8 s, 5 %. (On 2026-12-22 this row was the paper's
-  flume over 8 s, where the roll after 4 s was 0.1 deg rms and one run differed from the CPU's by
-  7.7 % with graphs on or off: too small a roll to judge. The deep flume's case 2 at H = 0.375 m
-  rolls to 15 deg at dx 0.02 in 20 s on the H100; its round-off spread, and so this 5 %, is not
-  measured yet);
+- ``ship``: the ballast ship, case 1, H = 0.625 m (GM < 0), in the deep flume's calm water, dx = 0.04 m
+  (thickened walls), released heeled by 3 deg: the roll at 3 s (5 %) and the capsize time (0.15 s),
+  a growth its start sets, not noise. Round-off alone on the CPU (with and without reordering): 28.20
+  and 28.01 deg, 3.919 and 3.938 s. (Until 2026-12-25 this row was case 2 at H = 0.375 m in waves, a
+  ship that rolled 0.1 deg rms: an H200 differed from the CPU by 24 %, graphs on or off; too small a
+  roll to judge.);
 - ``box``: the Ren (2015) box, dx = 0.04 m, the record's 9 s: the heave's first harmonic at the
   wave period over 1.91..8.98 s, 5 %.
 A chaotic impact force would need another measure; none is in these rows. Then a Warp-only row,
@@ -116,11 +116,17 @@ def _sloshing_measure(res, scene):
     return {"A1": fit.amplitude, "alpha1_deg": math.degrees(fit.phase_lag)}
 
 
+SHIP_T_END = 4.0
+"""The heeled ship's run (s): it capsizes at about 3.9 s at dx 0.04."""
+
+
 def _ship_measure(res, scene):
+    """The roll at 3 s (deg) of a negative-GM ship released heeled in calm water, and its capsize time (s;
+    the run's end when it stays up): a growth the start sets, not noise."""
     t = np.asarray(res.times)
-    roll = np.asarray(res.series["roll"])[t >= 8.0]
-    return {"roll_rms_deg": math.degrees(float(np.sqrt(np.mean((roll - roll.mean()) ** 2)))),
-            "roll_mean_deg": math.degrees(float(roll.mean()))}
+    roll = np.degrees(np.asarray(res.series["roll"]))
+    return {"roll_at_3s_deg": float(np.interp(3.0, t, roll)),
+            "capsize_s": float(res.capsized_at) if res.capsized_at is not None else SHIP_T_END}
 
 
 def _box_measure(res, scene):
@@ -140,8 +146,12 @@ RESONANT = {
     "sloshing": (lambda: ws.scenes.sloshing_tank(4.0, dx=0.004), dict(t_end=5 * 2 * math.pi / 4.0,
                                                                       output_dt=2 * math.pi / 4.0 / 40),
                  _sloshing_measure, {"A1": ("rel", 0.10), "alpha1_deg": ("abs", 3.0)}),
-    "ship": (lambda: ws.scenes.ballast_ship(case=2, H=0.375, dx=0.04, thicken_walls=True, flume="deep"),
-             dict(t_end=20.0, output_dt=0.02), _ship_measure, {"roll_rms_deg": ("rel", 0.05)}),
+    # round-off alone (the CPU with and without reordering, 2026-12-25): roll at 3 s 28.20 / 28.01 deg
+    # (0.7 %), capsize 3.919 / 3.938 s; the tolerances are about seven times that, untested on a GPU
+    "ship": (lambda: ws.scenes.ballast_ship(case=1, H=0.625, dx=0.04, thicken_walls=True, flume="deep", flap=False,
+                                            heel=math.radians(3.0)),
+             dict(t_end=SHIP_T_END, output_dt=0.02), _ship_measure,
+             {"roll_at_3s_deg": ("rel", 0.05), "capsize_s": ("abs", 0.15)}),
     "box": (lambda: ws.scenes.ren2015_box_flume(0.04), dict(t_end=9.0, output_dt=0.02),
             _box_measure, {"heave_amplitude": ("rel", 0.05)}),
 }
