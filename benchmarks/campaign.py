@@ -235,6 +235,10 @@ ISSUE25_FIRST = [
     "tank_scheme_sweep_omega4.25_dx0.004",
     # item 1's other liquids before the cross-checks: their first resolution
     "spheric9_oil_dx0.01", "spheric9_glycerin_dx0.01", "hadzic_dx0.008",
+    # 2026-12-25: the GPUs' batched ship studies are withdrawn (batched damping zones, e305b98), so the CPU's
+    # unbatched dx 0.02 runs at the two heights where the ships heel or capsize come first
+    "ship_deep_case2_H0.5_dx0.02", "ship_deep_case1_H0.625_dx0.02", "ship_deep_case2_H0.625_dx0.02",
+    "ship_deep_case3_H0.625_dx0.02", "ship_deep_case1_H0.5_dx0.02", "ship_deep_case3_H0.5_dx0.02",
     "tank_scheme_sweep_omega2_dx0.004", "tank_scheme_sweep_omega8_dx0.004", "ren_incident_dx0.01",
     "sloshing_omega2_dx0.002", "sloshing_omega8_dx0.002",
     "spheric9_water_dx0.005", "ship_deep_case2_H0.5_dx0.014", "ship_deep_case2_H0.625_dx0.014",
