@@ -70,6 +70,14 @@ def _g(x: float) -> str:
     return f"{x:g}"
 
 
+TANK_CANDIDATES = {
+    "wendland_h2_a0": ["--kernel", "wendland_c2", "--h-factor", "2", "--alpha", "0"],
+    "wendland_h2_a0.01": ["--kernel", "wendland_c2", "--h-factor", "2", "--alpha", "0.01"],
+    "wendland_h1.5_a0": ["--kernel", "wendland_c2", "--h-factor", "1.5", "--alpha", "0"],
+}
+"""Issue 25 item 7's schemes for the tanks (tag: the physics flags), beside the tanks' default."""
+
+
 def issue25(root: str) -> list[Job]:
     """Issue 25 on the CPU, cheap first so that each study has three resolutions early (the brief's
     order): SPHERIC 10, SPHERIC 9 water, the Ren box, the Hadzic box, SPHERIC 9 oil and glycerin,
@@ -97,45 +105,26 @@ def issue25(root: str) -> list[Job]:
                     [PY, "benchmarks/spheric9.py", "--device", "cpu", "--liquid", "water", "--dx", "0.01", "--t-end",
                      "31.5", "--health", "count", "--fluid-wall-repulsion", "0.01", "--tag", "_wc0.01", "--progress",
                      "--out", f"{root}/spheric9"], "spheric9/spheric9_water_dx0.01_wc0.01.json", 8))
-    # item 7, one scheme or two: the tanks at the wave scenes' scheme (Wendland C2, h = 2 dx, no artificial
-    # viscosity) beside their default (cubic spline, h = 1.3 dx, alpha = 0.01)
-    wave_scheme = ["--kernel", "wendland_c2", "--h-factor", "2", "--alpha", "0", "--tag", "_wendland_h2_a0"]
+    # item 7, one scheme or two: the tanks with the wave scenes' scheme and two middle candidates beside their
+    # default (cubic spline, h = 1.3 dx, alpha = 0.01), SPHERIC 10 at dx 0.008 and SPHERIC 9 water at dx 0.01
+    # each. "wendland_h2_a0": the wave scheme; "_a0.01": its kernel with the tanks' artificial viscosity (alpha
+    # 0.01 drains only 2 nu k^2 = 0.006 1/s from the anti-roll tank's long first mode at dx 0.004); "h1.5_a0":
+    # a support whose kernel gradient peaks nearer (1 dx against 1.33 dx), without artificial viscosity
+    for tag, flags in TANK_CANDIDATES.items():
+        jobs.append(Job(f"spheric10_dx0.008_{tag}", "spheric10",
+                        [PY, "benchmarks/spheric10.py", "--device", "cpu", "--dx", "0.008", "--health", "count",
+                         "--progress", "--out", f"{root}/spheric10"] + flags + ["--tag", f"_{tag}"],
+                        f"spheric10/spheric10_dx0.008_{tag}.json", 8))
+        jobs.append(Job(f"spheric9_water_dx0.01_{tag}", "spheric9",
+                        [PY, "benchmarks/spheric9.py", "--device", "cpu", "--liquid", "water", "--dx", "0.01",
+                         "--t-end", "31.5", "--health", "count", "--progress", "--out", f"{root}/spheric9"]
+                        + flags + ["--tag", f"_{tag}"],
+                        f"spheric9/spheric9_water_dx0.01_{tag}.json", 20))
     # item 8, the first peak: is it held down by the artificial compressibility? c0 twice the scene's 33.4 m/s
     jobs.append(Job("spheric10_dx0.008_c0_66.8", "spheric10",
                     [PY, "benchmarks/spheric10.py", "--device", "cpu", "--dx", "0.008", "--health", "count",
                      "--progress", "--out", f"{root}/spheric10", "--c0", "66.8", "--tag", "_c0_66.8"],
                     "spheric10/spheric10_dx0.008_c0_66.8.json", 6))
-    # item 7's third candidate: the wave scenes' kernel and support with the tanks' artificial viscosity
-    # (alpha = 0.01 drains only 2 nu k^2 = 0.006 1/s from the anti-roll tank's long first mode at dx 0.004,
-    # a third of its laminar rate, and may hold the impacts' splashes that alpha = 0 let through the walls)
-    wave_kernel_a001 = ["--kernel", "wendland_c2", "--h-factor", "2", "--alpha", "0.01", "--tag", "_wendland_h2_a0.01"]
-    jobs.append(Job("spheric10_dx0.008_wendland_h2_a0.01", "spheric10",
-                    [PY, "benchmarks/spheric10.py", "--device", "cpu", "--dx", "0.008", "--health", "count",
-                     "--progress", "--out", f"{root}/spheric10"] + wave_kernel_a001,
-                    "spheric10/spheric10_dx0.008_wendland_h2_a0.01.json", 8))
-    jobs.append(Job("spheric9_water_dx0.01_wendland_h2_a0.01", "spheric9",
-                    [PY, "benchmarks/spheric9.py", "--device", "cpu", "--liquid", "water", "--dx", "0.01", "--t-end",
-                     "31.5", "--health", "count", "--progress", "--out", f"{root}/spheric9"] + wave_kernel_a001,
-                    "spheric9/spheric9_water_dx0.01_wendland_h2_a0.01.json", 20))
-    # and the candidate that damps the tank's free mode as little as alpha 0 at h = 2 dx with fewer failures in the
-    # forced tank (Wendland C2 at h = 1.5 dx, alpha 0; its kernel gradient peaks nearer, 1 dx against 1.33 dx)
-    wave_kernel_h15 = ["--kernel", "wendland_c2", "--h-factor", "1.5", "--alpha", "0", "--tag", "_wendland_h1.5_a0"]
-    jobs.append(Job("spheric10_dx0.008_wendland_h1.5_a0", "spheric10",
-                    [PY, "benchmarks/spheric10.py", "--device", "cpu", "--dx", "0.008", "--health", "count",
-                     "--progress", "--out", f"{root}/spheric10"] + wave_kernel_h15,
-                    "spheric10/spheric10_dx0.008_wendland_h1.5_a0.json", 8))
-    jobs.append(Job("spheric9_water_dx0.01_wendland_h1.5_a0", "spheric9",
-                    [PY, "benchmarks/spheric9.py", "--device", "cpu", "--liquid", "water", "--dx", "0.01", "--t-end",
-                     "31.5", "--health", "count", "--progress", "--out", f"{root}/spheric9"] + wave_kernel_h15,
-                    "spheric9/spheric9_water_dx0.01_wendland_h1.5_a0.json", 20))
-    jobs.append(Job("spheric10_dx0.008_wendland_h2_a0", "spheric10",
-                    [PY, "benchmarks/spheric10.py", "--device", "cpu", "--dx", "0.008", "--health", "count",
-                     "--progress", "--out", f"{root}/spheric10"] + wave_scheme,
-                    "spheric10/spheric10_dx0.008_wendland_h2_a0.json", 8))
-    jobs.append(Job("spheric9_water_dx0.01_wendland_h2_a0", "spheric9",
-                    [PY, "benchmarks/spheric9.py", "--device", "cpu", "--liquid", "water", "--dx", "0.01", "--t-end",
-                     "31.5", "--health", "count", "--progress", "--out", f"{root}/spheric9"] + wave_scheme,
-                    "spheric9/spheric9_water_dx0.01_wendland_h2_a0.json", 20))
     for experiment, dxs in (("ren", ((0.02, 3), (0.014, 8), (0.01, 20))), ("hadzic", ((0.0125, 12), (0.008, 41)))):
         out = f"{root}/{experiment}/{experiment}.json"
         for dx, est in dxs:
@@ -183,14 +172,13 @@ def issue25(root: str) -> list[Job]:
         jobs.append(Job(f"tank_scheme_sweep_omega{_g(w)}_dx0.004", wave_sweep,
                         [PY, "benchmarks/sloshing_gpu.py", "--device", "cpu", "--dx", "0.004", "--omega", _g(w),
                          "--periods", "5", "--skip", "timing,convergence", "--budget-s", "1e9", "--no-figures",
-                         "--progress", "--out", f"{root}/{wave_sweep}"] + wave_scheme[:-2],
+                         "--progress", "--out", f"{root}/{wave_sweep}"] + TANK_CANDIDATES["wendland_h2_a0"],
                         f"{wave_sweep}/runs/sweep_omega{_g(w)}_dx0.004.json", 2,
                         note="the wave scenes' scheme on the tank (its other defaults kept)"))
     # the forced tank around its crossing with the two candidates that might hold a violent tank's walls: Wendland C2
     # at h = 2 dx with alpha 0.01 (SPHERIC 10: 8 outputs with a particle inside a wall against alpha 0's 3,512) and
     # at h = 1.5 dx with alpha 0 (its kernel's gradient peaks nearer: 1 dx against 1.33 dx)
-    for tag, flags in (("a0.01", ["--kernel", "wendland_c2", "--h-factor", "2", "--alpha", "0.01"]),
-                       ("h1.5_a0", ["--kernel", "wendland_c2", "--h-factor", "1.5", "--alpha", "0"])):
+    for tag, flags in (("a0.01", TANK_CANDIDATES["wendland_h2_a0.01"]), ("h1.5_a0", TANK_CANDIDATES["wendland_h1.5_a0"])):
         study = f"sloshing_wendland_{tag}_dx0.004"
         for w in (3.5, 3.75, 4.0, 4.25, 4.5):
             jobs.append(Job(f"tank_scheme_sweep_{tag}_omega{_g(w)}_dx0.004", study,
