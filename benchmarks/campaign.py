@@ -150,6 +150,14 @@ def issue25(root: str) -> list[Job]:
     for liquid in ("oil", "glycerin"):
         # the liquids' cost is not in the issue's table: the water's (their viscous steps may cost more)
         spheric9(liquid, ((0.01, 8), (0.007, 17), (0.005, 35)))
+    # item 8, SPHERIC 9's glycerin (reduction 76 % against 54 %): the 2D section leaves out the two walls across
+    # the plane, 0.062 m apart, whose Stokes layers fill two thirds of the width for the glycerin (a third of a
+    # millimetre's share for the water): the same runs with their drag (--side-walls)
+    for liquid in ("glycerin", "oil", "water"):
+        jobs.append(Job(f"spheric9_{liquid}_dx0.01_side_walls", "spheric9",
+                        [PY, "benchmarks/spheric9.py", "--device", "cpu", "--liquid", liquid, "--dx", "0.01",
+                         "--t-end", "31.5", "--health", "count", "--progress", "--side-walls", "--tag", "_side_walls",
+                         "--out", f"{root}/spheric9"], f"spheric9/spheric9_{liquid}_dx0.01_side_walls.json", 17))
     slosh = "sloshing_dx0.002"
     omegas = [1.0 + 0.25 * k for k in range(17)] + [5.25 + 0.25 * k for k in range(19)]
     for w in omegas:
@@ -225,7 +233,10 @@ ISSUE25_FIRST = [
     "spheric9_oil_dx0.01", "spheric9_glycerin_dx0.01", "hadzic_dx0.008",
     # 2026-12-25: the GPUs' batched ship studies are withdrawn (batched damping zones, e305b98), so the CPU's
     # unbatched dx 0.02 runs at the two heights where the ships heel or capsize come first
-    "ship_deep_case2_H0.5_dx0.02", "ship_deep_case1_H0.625_dx0.02", "ship_deep_case2_H0.625_dx0.02",
+    "ship_deep_case2_H0.5_dx0.02",
+    # 2026-12-25, session 3: the side walls' drag on SPHERIC 9's liquids (item 8's glycerin hypothesis)
+    "spheric9_glycerin_dx0.01_side_walls", "spheric9_oil_dx0.01_side_walls", "spheric9_water_dx0.01_side_walls",
+    "ship_deep_case1_H0.625_dx0.02", "ship_deep_case2_H0.625_dx0.02",
     "ship_deep_case3_H0.625_dx0.02", "ship_deep_case1_H0.5_dx0.02", "ship_deep_case3_H0.5_dx0.02",
     "tank_scheme_sweep_omega2_dx0.004", "tank_scheme_sweep_omega8_dx0.004", "ren_incident_dx0.01",
     "sloshing_omega2_dx0.002", "sloshing_omega8_dx0.002",

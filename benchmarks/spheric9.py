@@ -57,6 +57,8 @@ def main(argv=None):
     p.add_argument("--health", choices=("stop", "count"), default="stop",
                    help="stop at the first health failure (default) or count them (recorded in each run's row)")
     p.add_argument("--tag", default="", help="suffix of the output names (e.g. _wc0.01 for a physics variant)")
+    p.add_argument("--side-walls", action="store_true", help="the two walls across the plane (0.062 m apart) drag "
+                   "the liquid (warpsph.cases.tuned_tank.scene.side_wall_rate); the row's physics records the rate")
     add_checkpoint_arguments(p, every=CHECKPOINT_EVERY, output_dt="--output-dt", runs="DIR/<liquid>_dx<dx><tag>")
     config.add_physics_arguments(p)
     a = p.parse_args(argv)
@@ -64,7 +66,8 @@ def main(argv=None):
     dxs = [float(v) for v in a.dx.split(",") if v.strip()]
     liquids = [v.strip() for v in a.liquid.split(",") if v.strip()]
     # every scene is built (and so checked: record length, viscous step) before the first run
-    scenes = {(liq, dx): tuned_tank_spheric_tc9(liq, dx, t_end=a.t_end, **physics) for liq in liquids for dx in dxs}
+    scenes = {(liq, dx): tuned_tank_spheric_tc9(liq, dx, t_end=a.t_end, side_walls=a.side_walls, **physics)
+              for liq in liquids for dx in dxs}
     if a.out:
         os.makedirs(a.out, exist_ok=True)
     t0 = time.perf_counter()
@@ -107,7 +110,8 @@ def main(argv=None):
                    reduction_measured=analysis.measured_reduction(liq, t_to=cmp.t_end),
                    viscous_dt=scene.params.viscous_dt, acoustic_dt=scene.params.acoustic_dt,
                    health_failures=res.stats.get("health_failures"), health=res.stats.get("health"),
-                   health_mode=a.health, physics=physics, tag=a.tag, device=res.stats["device"])
+                   health_mode=a.health, tag=a.tag, device=res.stats["device"],
+                   physics={**physics, **({"side_wall_friction": scene.params.side_wall_friction} if a.side_walls else {})})
         rows.append(row)
         sys.stderr.write(f"{liq:9s} {dx:7.4f} {row['fluid_particles']:6d} {row['steps']:8d} {row['amplitude_deg']:8.2f} "
                          f"{row['amplitude_measured_deg']:8.2f} {row['reduction']:6.3f} {row['reduction_measured']:8.3f} "

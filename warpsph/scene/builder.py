@@ -216,7 +216,8 @@ class SceneBuilder:
 
     def add_rigid_body(self, *, name: str, polylines, thickness, mass: float, inertia: float, cog,
                        dofs=("x", "y", "roll"), side="right", roll: float = 0.0, displace: bool = True,
-                       primary: bool = False, pin=None, loads=(), release_time: float = 0.0, two_sided=False):
+                       primary: bool = False, pin=None, loads=(), release_time: float = 0.0, two_sided=False,
+                       side_wall_friction: float = 0.0):
         """A free rigid body of wall particles (2D), moving under gravity and the fluid's load.
 
         ``polylines``: each the wet face of a body wall ``thickness`` deep (one value or one per
@@ -246,9 +247,25 @@ class SceneBuilder:
         ``two_sided``: one value or one per polyline; True marks walls wet on both sides (a hull
         plate with the sea outside and ballast inside, a bulkhead), as in :meth:`add_walls`; their
         face planes turn with the body.
+
+        ``side_wall_friction`` (1/s, default 0: none): the body is a tank whose 2D section stands for a
+        width across the plane narrow enough that the two walls beside the section, left out of the
+        model, drag its liquid: every fluid particle's velocity relative to the body's own motion
+        there decays at this rate, dv/dt = -kappa (v - v_body(x)), and the body takes the reaction
+        (force and moment). It acts on all the scene's fluid, so the body must hold all of it (a
+        tank, not a hull in a sea; refused otherwise when the solver starts), and one body at most
+        has it. :func:`warpsph.analysis.channel.side_wall_friction_rate` gives kappa for a width,
+        a viscosity and the sloshing frequency.
         """
         if self.dim != 2:
             raise ValueError("rigid bodies are 2D only (sway, heave, roll)")
+        if isinstance(side_wall_friction, bool) or not (isinstance(side_wall_friction, (int, float))
+                                                        and math.isfinite(side_wall_friction) and side_wall_friction >= 0):
+            raise ValueError(f"side_wall_friction={side_wall_friction!r} of rigid body {name!r} must be a rate >= 0 "
+                             "in 1/s (0: no side walls; warpsph.analysis.channel.side_wall_friction_rate gives it)")
+        if side_wall_friction > 0 and any(b.get("side_wall_friction") for b in self.bodies):
+            raise ValueError(f"side_wall_friction of rigid body {name!r}: another body has side-wall friction already; "
+                             "it acts on all the scene's fluid, so one body at most may have it")
         if pin is not None:
             if tuple(dofs) not in (("roll",), ("x", "y", "roll")):
                 raise ValueError(f"dofs={tuple(dofs)!r} with pin={pin!r}: a pinned body only rolls about its pin; "
@@ -292,6 +309,8 @@ class SceneBuilder:
                         cog_offset=tuple(float(c) for c in arm), loads=list(loads))
         if release_time > 0:
             body["release_time"] = float(release_time)
+        if side_wall_friction > 0:
+            body["side_wall_friction"] = float(side_wall_friction)
         self.bodies.append(body)
         return self
 

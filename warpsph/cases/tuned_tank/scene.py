@@ -27,6 +27,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ...analysis.channel import side_wall_friction_rate
 from ...features.rigid import loads as body_loads
 from ...features.rigid.without_fluid import integrate
 from ...references import data_path
@@ -95,6 +96,8 @@ class TunedTankParams(CaseParams):
     """CFL h / c0 at rest (s)."""
     viscous_dt: float
     """0.125 h^2 rho / mu (s): the viscous limit of the time step."""
+    side_wall_friction: float = 0.0
+    """The walls across the plane's drag on the liquid (1/s; 0: left out, the default)."""
 
 
 def record_path() -> str:
@@ -137,10 +140,30 @@ def _outline(length, height):
     return np.array([(0.0, 0.0), (length, 0.0), (length, height), (0.0, height), (0.0, 0.0)])
 
 
+def first_mode_frequency(fill: float = FILL, g: float = 9.81) -> float:
+    """The tank's first sloshing mode at rest, omega_1 = sqrt(g k tanh(k fill)), k = pi / length (rad/s):
+    3.26 rad/s at the experiment's fill, where the structure's own roll frequency lies too."""
+    k = math.pi / LENGTH
+    return math.sqrt(g * k * math.tanh(k * fill))
+
+
+def side_wall_rate(liquid: str, *, fill: float = FILL, g: float = 9.81, rho: float | None = None,
+                   mu: float | None = None) -> float:
+    """The drag (1/s) of the tank's two walls across the plane, 0.062 m apart, on ``liquid`` sloshing
+    at the first mode's frequency (:func:`warpsph.analysis.channel.side_wall_friction_rate`): about
+    0.04 1/s for water, 0.33 for the oil, 2.4 for the glycerin (whose Stokes layers, 21 mm thick,
+    fill two thirds of the width)."""
+    rho0, mu0 = LIQUIDS[liquid]
+    rho, mu = rho0 if rho is None else rho, mu0 if mu is None else mu
+    return side_wall_friction_rate(WIDTH, mu / rho, first_mode_frequency(fill, g))
+
+
 def tank_builder(liquid: str | None, dx: float, *, fill: float = FILL, friction_smoothing: float = 1.0e-3,
-                 max_roll: float = math.radians(30.0), path: str | None = None, **physics) -> SceneBuilder:
+                 max_roll: float = math.radians(30.0), path: str | None = None, side_walls: bool = False,
+                 **physics) -> SceneBuilder:
     """The builder of the tank with its liquid (``liquid`` None: no fluid; its bodies are then the
-    mechanics alone, :func:`empty_tank_roll`)."""
+    mechanics alone, :func:`empty_tank_roll`). ``side_walls``: the liquid feels the two walls across
+    the plane (:func:`side_wall_rate`)."""
     g = float(physics.get("gravity", 9.81))
     if liquid is not None:
         rho, mu = LIQUIDS[liquid]
@@ -157,9 +180,13 @@ def tank_builder(liquid: str | None, dx: float, *, fill: float = FILL, friction_
     pin = (0.5 * LENGTH, AXIS_HEIGHT)
     # G on the axis: the structure's weight is the restoring load -g S_G sin(theta), its inertia I0
     # about the axis; the mass of a pinned body acts only through its weight at G (here on the pin)
+    kappa = 0.0
+    if side_walls and liquid is not None:
+        kappa = side_wall_rate(liquid, fill=fill, g=g, rho=float(b.physics.rho0), mu=float(b.physics.mu))
     b.add_rigid_body(name="tank", polylines=[_outline(LENGTH, HEIGHT)], thickness=b.wall_layers * dx,
                      mass=1.0 / WIDTH, inertia=I0 / WIDTH, cog=pin, pin=pin, displace=False, primary=True,
-                     loads=structure_loads(friction_smoothing=friction_smoothing, path=path, g=g))
+                     loads=structure_loads(friction_smoothing=friction_smoothing, path=path, g=g),
+                     side_wall_friction=kappa)
     b.width = WIDTH
     b.name = "tuned_tank_spheric_tc9"
     return b
@@ -167,7 +194,8 @@ def tank_builder(liquid: str | None, dx: float, *, fill: float = FILL, friction_
 
 def tuned_tank_spheric_tc9(liquid: str | None = "water", dx: float = 0.01, *, t_end: float = 31.5,
                            fill: float = FILL, friction_smoothing: float = 1.0e-3, max_roll: float = math.radians(30.0),
-                           max_steps: int = 10_000_000, cfl: float = 0.25, path: str | None = None, **physics) -> Scene:
+                           max_steps: int = 10_000_000, cfl: float = 0.25, path: str | None = None,
+                           side_walls: bool = False, **physics) -> Scene:
     """SPHERIC 9: the tank 0.900 x 0.508 m, ``fill`` (m) of ``liquid`` ("water", "oil", "glycerin"),
     rolling freely about the axis 0.470 m above its bottom under the moving mass of the record.
 
@@ -176,6 +204,8 @@ def tuned_tank_spheric_tc9(liquid: str | None = "water", dx: float = 0.01, *, t_
     ``max_steps`` steps at ``cfl`` (the run's) is refused, naming the step and the run time.
     ``max_roll`` (rad): the largest roll the domain box and the speed of sound are made for.
     ``friction_smoothing`` (rad/s): the dry friction's sign is tanh(theta' / smoothing).
+    ``side_walls``: the two walls across the plane (0.062 m apart), which a 2D section leaves out,
+    drag the liquid towards the tank's motion at :func:`side_wall_rate` (``params.side_wall_friction``).
     ``physics`` goes to :class:`warpsph.SceneBuilder` (rho0 and mu default to the liquid's).
     ``liquid=None`` (the empty tank) has no fluid to simulate: :func:`empty_tank_roll` integrates
     its mechanics by the same kernels.
@@ -201,7 +231,7 @@ def tuned_tank_spheric_tc9(liquid: str | None = "water", dx: float = 0.01, *, t_
         raise ValueError(f"t_end={t_end:g} s is past the end of the moving mass's record ({end:g} s): after it the "
                          f"mass would stand still; give t_end <= {end:g}")
     b = tank_builder(liquid, dx, fill=fill, friction_smoothing=friction_smoothing, max_roll=max_roll, path=path,
-                     **physics)
+                     side_walls=side_walls, **physics)
     scene = b.build()
     rho, mu = float(b.physics.rho0), float(b.physics.mu)
     acoustic = cfl * scene.h / scene.c0
@@ -222,7 +252,7 @@ def tuned_tank_spheric_tc9(liquid: str | None = "water", dx: float = 0.01, *, t_
         liquid=liquid, rho=rho, mu=mu, length=LENGTH, height=HEIGHT, width=WIDTH, fill=float(fill),
         pin=(float(pin[0]), float(pin[1])), inertia=I0, restoring=-g * S_G, damping=B, friction=K_DF,
         friction_smoothing=float(friction_smoothing), moving_mass=MASS, t_end=float(t_end), acoustic_dt=acoustic,
-        viscous_dt=viscous)
+        viscous_dt=viscous, side_wall_friction=float(b.bodies[0].get("side_wall_friction", 0.0)))
     return scene.replace(domain=(lo, hi), params=params)
 
 

@@ -167,8 +167,14 @@ class RigidBodies(Component):
         self.body_count = wp.array(np.array(count, np.int32), dtype=wp.int32, device=d)
         """Number of particles of each body, shape (bodies,)."""
         self.max_chunks = max(1, int(math.ceil(max(count) / LOAD_CHUNK)))
-        self.partial = wp.zeros(nb * self.max_chunks, dtype=wp.vec3d, device=d)
-        """Fixed-order partial sums (F_x, F_y, J) per body and chunk (N, N m; per metre in 2D)."""
+        self.side_walls = self.side_wall_body(bodies, sc)
+        """(body index, kappa in 1/s) of the body whose side walls drag the fluid, or None."""
+        self.fluid_chunks = int(math.ceil(m.n_fluid / LOAD_CHUNK)) if self.side_walls else 0
+        # a body's slots: its particles' chunks, then (side-wall friction) the fluid's reaction chunks
+        self.stride = self.max_chunks + self.fluid_chunks
+        self.partial = wp.zeros(nb * self.stride, dtype=wp.vec3d, device=d)
+        """Fixed-order partial sums (F_x, F_y, J) per body and slot (N, N m; per metre in 2D), shape
+        (bodies * stride,)."""
         self.mass = wp.array(np.array([b["mass"] for b in bodies], np.float64), dtype=wp.float64, device=d)
         """Body mass (kg per metre), shape (bodies,)."""
         self.inertia = wp.array(np.array([b["inertia"] for b in bodies], np.float64), dtype=wp.float64, device=d)
@@ -215,6 +221,8 @@ class RigidBodies(Component):
                 self.primaries.setdefault(self.members[k], k)
         self.primary = next(iter(self.primaries.values()), None)
         self.passes = ["rigid_bodies(" + ", ".join(self.names) + ")"] + (["wall_contact"] if self.has_contact else [])
+        if self.side_walls:
+            self.passes.append(f"side_wall_friction({self.names[self.side_walls[0]]}: {self.side_walls[1]:.4g} 1/s)")
         self.extra = None
         """The pins' and external loads' device side (:class:`BodyLoads`), None when no body has any."""
         if any(b.get("pin") is not None or b.get("loads") for b in bodies):
@@ -226,6 +234,32 @@ class RigidBodies(Component):
         if m.wall_sides is not None:
             self._planes = solver.boundary.body_wall_planes(self.wall_index.numpy(), self.body_of.numpy(),
                                                             self.q0[:, 2])
+
+    @staticmethod
+    def side_wall_body(bodies: list[dict], scene) -> tuple[int, float] | None:
+        """(index, kappa) of the body with side-wall friction, None if none; refuses two such bodies
+        and fluid that the body does not hold (the drag acts on all the scene's fluid)."""
+        found = [(k, float(b["side_wall_friction"])) for k, b in enumerate(bodies) if b.get("side_wall_friction")]
+        if not found:
+            return None
+        if len(found) > 1:
+            raise ValueError("side_wall_friction: bodies " + ", ".join(repr(bodies[k]["name"]) for k, _ in found)
+                             + " have it; it acts on all the scene's fluid, so one body at most may (a batch of "
+                             "such tanks is not supported: run them one by one)")
+        k, kappa = found[0]
+        b = bodies[k]
+        c, s_ = math.cos(b["roll"]), math.sin(b["roll"])
+        r = np.asarray(b["offsets"], dtype=float)[:, :2]
+        pts = np.asarray(b["cog"], dtype=float) + np.stack([c * r[:, 0] - s_ * r[:, 1], s_ * r[:, 0] + c * r[:, 1]], 1)
+        lo, hi = pts.min(axis=0), pts.max(axis=0)
+        fx = np.asarray(scene.fluid_x, dtype=float)[:, :2]
+        outside = np.any((fx < lo) | (fx > hi), axis=1)
+        if outside.any():
+            raise ValueError(f"side_wall_friction of rigid body {b['name']!r}: {int(outside.sum())} fluid particles lie "
+                             f"outside its extent {lo.round(4).tolist()}..{hi.round(4).tolist()} m (e.g. at "
+                             f"{fx[outside][0].round(4).tolist()}); the drag acts on all the scene's fluid, so the body "
+                             "must hold all of it (a tank, not a hull in a sea)")
+        return k, kappa
 
     @staticmethod
     def needs_contact(owner: np.ndarray) -> bool:
@@ -273,16 +307,22 @@ class RigidBodies(Component):
                          [s.grid.id, state.x, s.v_eval, s.model.kind, s.model.n_fluid, self.wall_index, self.body_of,
                           self.owner, self.contact_reach, self.contact_stiffness, self.contact_damping,
                           s.wall_force])
-        self._launch(rigid_kernels.sum_body_loads, self.n_bodies * self.max_chunks,
+        # every slot of every body, the fluid's too: sum_body_loads zeroes the slots past a body's particles
+        self._launch(rigid_kernels.sum_body_loads, self.n_bodies * self.stride,
                      [s.wall_force, state.x, s.model.n_fluid, self.wall_index, self.body_start, self.body_count,
-                      state.body_q, LOAD_CHUNK, self.max_chunks, self.partial])
+                      state.body_q, LOAD_CHUNK, self.stride, self.partial])
+        if self.side_walls:
+            k, kappa = self.side_walls
+            self._launch(rigid_kernels.drag_by_side_walls, self.fluid_chunks,
+                         [state.x, s.v_eval, s.model.mass, s.model.n_fluid, k, wp.float64(kappa), state.body_q,
+                          self.qd_pred, LOAD_CHUNK, k * self.stride + self.max_chunks, state.a, self.partial])
         if self.extra is None:
             self._launch(rigid_kernels.body_accelerations, self.n_bodies,
-                         [self.partial, self.max_chunks, self.mass, self.inertia, self.free,
+                         [self.partial, self.stride, self.mass, self.inertia, self.free,
                           wp.float64(self.gravity_y), s.clock, self.release, self.loads, self.qdd])
         else:
             self._launch(self.extra.kernel, self.n_bodies,
-                         self.extra.inputs(self.partial, self.max_chunks, self.mass, self.inertia, self.free,
+                         self.extra.inputs(self.partial, self.stride, self.mass, self.inertia, self.free,
                                            self.gravity_y, s.clock, state.body_q, self.qd_pred, self.loads, self.qdd))
 
     def end_step(self, state):

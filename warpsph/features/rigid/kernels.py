@@ -7,6 +7,7 @@ integrated with the same kick-drift-kick as the fluid, one force evaluation per 
     drift_bodies        qd_half = qd + dt/2 qdd; q += dt qd_half; qd_pred = qd_half + dt/2 qdd
     place_body_walls    wall x, v, a from q, qd_pred and qdd (eq. 13 and its derivative)
     sum_body_loads      fixed-order float64 partial sums of eqs. 14 and 15 over chunks of particles
+    drag_by_side_walls  (a body with side-wall friction) the fluid's drag, its reaction in more chunks
     body_accelerations  qdd = (F/M + g, J/I), zero on locked degrees of freedom
     kick_bodies         qd = qd_half + dt/2 qdd; first time of |roll| > pi/2
 
@@ -127,6 +128,42 @@ def sum_body_loads(
         ry = wp.float64(xw[1]) - gy
         acc = acc + wp.vec3d(fx, fy, rx * fy - ry * fx)
     partial[tid] = acc
+
+
+@wp.kernel
+def drag_by_side_walls(
+    x: wp.array(dtype=wp.vec3),
+    v_eval: wp.array(dtype=wp.vec3),
+    mass: wp.array(dtype=float),
+    n_fluid: int,
+    b: int,
+    kappa: wp.float64,
+    q: wp.array(dtype=wp.vec3d),
+    qd: wp.array(dtype=wp.vec3d),
+    chunk: int,
+    first_slot: int,
+    a: wp.array(dtype=wp.vec3),
+    partial: wp.array(dtype=wp.vec3d),
+):
+    """The walls beside body b's 2D section drag one chunk of fluid particles, in particle order:
+    a -= kappa (v - v_b(x)), with v_b the body's rigid velocity at x; the reaction (F_x, F_y, J
+    about the frame's origin) goes to the chunk's slot ``first_slot + chunk index`` of ``partial``,
+    summed with the body's wall-particle chunks in a fixed order."""
+    c = wp.tid()
+    lo = c * chunk
+    hi = wp.min(lo + chunk, n_fluid)
+    qb = q[b]
+    vb = qd[b]
+    acc = wp.vec3d(wp.float64(0.0), wp.float64(0.0), wp.float64(0.0))
+    for i in range(lo, hi):
+        rx = wp.float64(x[i][0]) - qb[0]
+        ry = wp.float64(x[i][1]) - qb[1]
+        dvx = wp.float64(v_eval[i][0]) - (vb[0] - vb[2] * ry)
+        dvy = wp.float64(v_eval[i][1]) - (vb[1] + vb[2] * rx)
+        a[i] = a[i] - wp.vec3(float(kappa * dvx), float(kappa * dvy), 0.0)
+        m = wp.float64(mass[i]) * kappa
+        acc = acc + wp.vec3d(m * dvx, m * dvy, m * (rx * dvy - ry * dvx))
+    partial[first_slot + c] = acc
 
 
 @wp.func

@@ -1,0 +1,108 @@
+"""The side walls' friction of a 2D tank section (``add_rigid_body(side_wall_friction=kappa)``).
+
+A disc of fluid turning as a rigid body inside a pinned circular tank, without gravity, viscosity
+or artificial viscosity: the round wall pushes only along its normal, so the side walls' drag is
+the one torque between fluid and tank. The fluid's rotation relative to the tank then decays as
+exp(-kappa (1 + I_f / I_t) t) and the angular momentum of fluid and tank together stays what it
+was (the tank takes the drag's reaction). Without the friction the tank stays at rest.
+"""
+
+import math
+
+import numpy as np
+import pytest
+
+from warpsph.analysis.channel import side_wall_friction, side_wall_friction_rate
+from warpsph.runtime.stepping import Stepper
+from warpsph.scene import SceneBuilder
+
+R, DX, OMEGA0 = 0.1, 0.01, 1.0
+
+
+def disc_in_tank(kappa: float, inertia: float):
+    b = SceneBuilder(dim=2, dx=DX, gravity=0.0, c0=10.0, mu=0.0, alpha=0.0)
+    b.add_fluid_box((-R, -R), (R, R), where=lambda p: np.hypot(p[:, 0], p[:, 1]) < R - 0.5 * DX)
+    theta = np.linspace(0.0, 2.0 * math.pi, 65)
+    circle = np.stack([R * np.cos(theta), R * np.sin(theta)], axis=1)
+    b.add_rigid_body(name="tank", polylines=[circle], thickness=3 * DX, mass=1.0, inertia=inertia,
+                     cog=(0.0, 0.0), pin=(0.0, 0.0), displace=False, side_wall_friction=kappa)
+    return b.build()
+
+
+def spinning_disc(kappa: float, inertia_ratio: float = 1.0):
+    """The scene (the fluid turning at OMEGA0 about the pin, the tank's inertia ``inertia_ratio`` times
+    the fluid's) and the fluid's moment of inertia (kg m^2 per metre)."""
+    x = disc_in_tank(kappa, 1.0).fluid_x
+    i_fluid = float((disc_in_tank(kappa, 1.0).fluid_mass * (x[:, :2] ** 2).sum(axis=1)).sum())
+    scene = disc_in_tank(kappa, inertia_ratio * i_fluid)
+    v = np.zeros_like(scene.fluid_x)
+    v[:, 0], v[:, 1] = -OMEGA0 * scene.fluid_x[:, 1], OMEGA0 * scene.fluid_x[:, 0]
+    return scene.replace(fluid_v=v), i_fluid
+
+
+def spin(stepper):
+    """(tank's rate, fluid's rotation rate relative to the tank, total angular momentum) now."""
+    s = stepper.state
+    n = stepper.solver.model.n_fluid
+    x, v = s.x.numpy()[:n, :2], s.v.numpy()[:n, :2]
+    m = stepper.solver.model.mass.numpy()[:n]
+    w_tank = float(s.body_qd.numpy()[0][2])
+    bodies = next(c for c in stepper.solver.components if type(c).__name__ == "RigidBodies")
+    i_tank = float(bodies.inertia.numpy()[0])
+    i_f = float((m * (x ** 2).sum(axis=1)).sum())
+    l_f = float((m * (x[:, 0] * v[:, 1] - x[:, 1] * v[:, 0])).sum())
+    return w_tank, l_f / i_f - w_tank, l_f + i_tank * w_tank
+
+
+def test_the_rate_has_its_two_limits():
+    nu, w = 1.0e-3, 3.0
+    thin = side_wall_friction_rate(20.0, nu, w)  # a layer of 26 mm in 20 m: the next term is delta / b
+    assert thin == pytest.approx(2.0 / 20.0 * math.sqrt(nu * w / 2.0), rel=0.003)
+    thick = side_wall_friction_rate(0.002, nu, w)  # layer 26 mm in 2 mm: Hele-Shaw
+    assert thick == pytest.approx(12.0 * nu / 0.002 ** 2, rel=1e-3)
+    assert side_wall_friction(1e-5, nu, w).real == pytest.approx(12.0 * nu / 1e-10, rel=1e-6)
+
+
+@pytest.mark.parametrize("inertia_ratio", [1.0, 3.0])
+def test_the_tank_spins_up_and_angular_momentum_is_kept(inertia_ratio):
+    kappa = 4.0
+    scene, i_f = spinning_disc(kappa, inertia_ratio)
+    st = Stepper(scene)
+    w0, s0, l0 = spin(st)
+    assert w0 == 0.0 and s0 == pytest.approx(OMEGA0, rel=1e-6)
+    while st.t < 0.25:
+        st.step(50)
+    t = st.t
+    w, s, l = spin(st)
+    rate = kappa * (1.0 + 1.0 / inertia_ratio)
+    assert s == pytest.approx(OMEGA0 * math.exp(-rate * t), rel=0.02)
+    assert l == pytest.approx(l0, rel=2e-3)
+    assert w == pytest.approx((OMEGA0 - s) / (1.0 + inertia_ratio), rel=0.02)
+
+
+def test_without_it_the_round_tank_stays_at_rest():
+    scene, _ = spinning_disc(0.0)
+    st = Stepper(scene)
+    while st.t < 0.25:
+        st.step(50)
+    w, s, _ = spin(st)
+    assert abs(w) < 0.01 * OMEGA0 and s == pytest.approx(OMEGA0, rel=0.01)
+
+
+def test_fluid_outside_the_tank_is_refused():
+    b = SceneBuilder(dim=2, dx=DX, gravity=0.0, c0=10.0)
+    b.add_fluid_box((0.0, 0.0), (0.5, 0.1))
+    b.add_walls(box=((0.0, 0.0), (0.5, 0.3)))
+    box = np.array([(0.1, 0.05), (0.2, 0.05), (0.2, 0.15), (0.1, 0.15), (0.1, 0.05)])
+    b.add_rigid_body(name="hull", polylines=[box], thickness=2 * DX, mass=1.0, inertia=0.01, cog=(0.15, 0.1),
+                     side_wall_friction=1.0)
+    with pytest.raises(ValueError, match="must hold all of it"):
+        Stepper(b.build())
+
+
+@pytest.mark.parametrize("bad", [-1.0, math.nan, True])
+def test_a_bad_rate_is_refused(bad):
+    b = SceneBuilder(dim=2, dx=DX)
+    with pytest.raises(ValueError, match="side_wall_friction"):
+        b.add_rigid_body(name="t", polylines=[np.array([(0, 0), (1, 0), (1, 1), (0, 0)])], thickness=DX, mass=1.0,
+                         inertia=1.0, cog=(0.5, 0.5), side_wall_friction=bad)
