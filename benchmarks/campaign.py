@@ -194,7 +194,9 @@ def issue25(root: str) -> list[Job]:
                              "--periods", "5", "--skip", "timing,convergence", "--budget-s", "1e9", "--no-figures",
                              "--progress", "--out", f"{root}/{study}"] + flags,
                             f"{study}/runs/sweep_omega{_g(w)}_dx0.004.json", 2))
-    for dx, Hs, est in ((0.02, (0.25, 0.375, 0.5, 0.625), 22), (0.014, (0.5, 0.625), 61)):
+    # the estimates measured (2026-12-25: dx 0.02 ran 4.5 s of its 20 in 850 s beside two other jobs), not the
+    # issue's table's 22 and 61 min: the jobs of 30 min or more get checkpoints and resume across sessions
+    for dx, Hs, est in ((0.02, (0.25, 0.375, 0.5, 0.625), 35), (0.014, (0.5, 0.625), 100)):
         study = f"ship_deep_dx{_g(dx)}"
         for H in Hs:
             for case in (1, 2, 3):
