@@ -110,6 +110,7 @@ def main(argv=None):
                    reduction_measured=analysis.measured_reduction(liq, t_to=cmp.t_end),
                    viscous_dt=scene.params.viscous_dt, acoustic_dt=scene.params.acoustic_dt,
                    health_failures=res.stats.get("health_failures"), health=res.stats.get("health"),
+                   particles_lost=res.stats.get("particles_lost"),
                    health_mode=a.health, tag=a.tag, device=res.stats["device"],
                    physics={**physics, **({"side_wall_friction": scene.params.side_wall_friction} if a.side_walls else {})})
         rows.append(row)

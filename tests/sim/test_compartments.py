@@ -145,7 +145,9 @@ def test_ship_compartments_turn_with_the_hull_and_a_crossing_names_it():
     assert row["compartment_changes"] == 0 and "crossed_compartment" not in health.failures
     assert all(row[k] == row0[k] for k in row0 if k.startswith("mass."))
     # a particle of the sea moved into the turned first (leftmost) tank, through the hull's bottom
-    sea = int(np.flatnonzero(scene.fluid_x[:, 0] < 2.0)[0])
+    # (one near the hull: the turn parked the far ends, which counting removes like remove_lost)
+    left = np.flatnonzero(scene.fluid_x[:, 0] < 2.0)
+    sea = int(left[np.argmin(np.hypot(*(scene.fluid_x[left, :2] - pivot).T))])
     lay = health.compartments.layout
     tank0 = scene.fluid_x[health.compartments.current.numpy() == lay.names.index("hull.cavity0")]
     assert len(tank0) == round(7.5 / scene.fluid_mass[0])

@@ -176,6 +176,13 @@ def test_removed_particles_reported_by_run():
     assert np.all(np.diff(lost) >= 0)
     # the fluid's mass stays in the budget
     assert res.series["fluid_mass"][-1] == pytest.approx(res.series["fluid_mass"][0], rel=1e-6)
+    # counting without remove_lost parks them too: each output that loses some counts once, and the lost
+    # particles, at rest, leave the time step to the water (left to fall they would set it)
+    counted = ws.run(scene, t_end=0.3, output_dt=0.02, health="count")
+    lost_c = counted.series["particles_lost"]
+    assert counted.stats["particles_lost"] == lost_c[-1] > 0
+    assert counted.stats["health"]["failures"]["left_domain"] == np.count_nonzero(np.diff(lost_c, prepend=0) > 0)
+    assert counted.stats["steps"] == pytest.approx(res.stats["steps"], rel=0.02)
     # the fluid still in the domain matches the count of those not parked
     x = res.particles["x"][:scene.n_fluid]
     lo, hi = scene.domain

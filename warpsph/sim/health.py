@@ -33,6 +33,8 @@ attributes hold the two numbers.
 With ``remove_lost``, particles that left the domain are removed instead: parked at rest, beyond
 the domain (see :func:`warpsph.kernels.health.park_outside`), counted in the series
 ``particles_lost`` and in ``result.stats["particles_lost"]``; they keep their mass in the budgets.
+Under ``health="count"`` they are parked the same way, and each output that loses particles counts one
+'left_domain' failure (a parked particle is not counted again).
 """
 
 from __future__ import annotations
@@ -144,6 +146,13 @@ class Health:
         self.max_mach = float(max_mach)
         self.dt_floor = float(DT_FLOOR_FRACTION * solver.cfl * sc.h / sc.c0 if dt_floor is None else dt_floor)
         self.remove_lost = bool(remove_lost)
+        self.park_lost = self.remove_lost or mode == "count"
+        """Whether the particles that leave the domain are parked (see the module): with ``remove_lost``,
+        and under "count", where each output that loses particles still counts a 'left_domain' failure.
+        Left to fall outside the domain, one lost particle sets the stable step for the rest of a run
+        (SPHERIC 9 water at dx 0.007, 2026-12-25: from t = 14 s the step followed cfl h / (c0 + g (t -
+        14 s)) down to a sixth, three times the steps, and 'speed' and 'dt_collapse' failed at every
+        output after)."""
         self.margin = float(2.0 * sc.h if margin is None else margin)
         if not self.margin >= 0:
             raise ValueError(f"margin={margin} must not be negative (m)")
@@ -277,7 +286,8 @@ class Health:
                           self.first], device=d)
         counts = self.counts.numpy()
         first = self.first.numpy()
-        if self.remove_lost:
+        newly_lost = int(counts[1])
+        if self.park_lost:
             # park the new ones; those parked before drift under gravity between checks: reset them too
             if counts[1] > 0 or counts[3] > 0:
                 wp.launch(health_kernels.park_outside, dim=m.n_fluid,
@@ -332,11 +342,11 @@ class Health:
             found.append(("speed", i_fast, f"a fluid particle moves at Mach {mach:.3g} (|v| = {float(dev[2]):.3g} m/s, "
                                            f"c0 = {m.scene.c0:.3g} m/s), beyond max_mach = {self.max_mach:.3g}",
                           self.max_mach, mach))
-        if counts[1] > 0 and not self.remove_lost:
+        if newly_lost > 0 and not self.remove_lost:
             found.append(("left_domain", int(first[1]),
-                          f"{int(counts[1])} fluid particles left the domain box "
+                          f"{newly_lost} fluid particles left the domain box "
                           f"{self.lo[:m.dim].round(4).tolist()} - {self.hi[:m.dim].round(4).tolist()} m", 0,
-                          int(counts[1])))
+                          newly_lost))
         if dt_min < self.dt_floor:
             found.append(("dt_collapse", None, f"the stable time step collapsed to {dt_min:.3g} s, below "
                                                f"dt_floor = {self.dt_floor:.3g} s, since the last output",
