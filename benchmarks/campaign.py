@@ -91,19 +91,21 @@ def issue25(root: str) -> list[Job]:
                         f"spheric10/spheric10_dx{_g(dx)}.json", est))
 
     def spheric9(liquid, dxs):
+        # the 2D section alone: the runs made before the side walls became the default (2026-12-25)
         d9 = f"{root}/spheric9"
         for dx, est in dxs:
             jobs.append(Job(f"spheric9_{liquid}_dx{_g(dx)}", "spheric9",
                             [PY, "benchmarks/spheric9.py", "--device", "cpu", "--liquid", liquid, "--dx", _g(dx),
-                             "--t-end", "31.5", "--health", "count", "--progress", "--out", d9],
+                             "--t-end", "31.5", "--health", "count", "--progress", "--no-side-walls", "--out", d9],
                             f"spheric9/spheric9_{liquid}_dx{_g(dx)}.json", est))
 
-    spheric9("water", ((0.01, 8), (0.007, 17), (0.005, 35)))
+    spheric9("water", ((0.01, 8), (0.007, 17)))
     # the default run's first failure at dx 0.01 (2026-12-22) was a splash of the run-up crossing the tank's
     # wall at 2.1 m/s; the same run with the walls' contact floor, to see what the floor does to the roll
     jobs.append(Job("spheric9_water_dx0.01_wc0.01", "spheric9",
                     [PY, "benchmarks/spheric9.py", "--device", "cpu", "--liquid", "water", "--dx", "0.01", "--t-end",
                      "31.5", "--health", "count", "--fluid-wall-repulsion", "0.01", "--tag", "_wc0.01", "--progress",
+                     "--no-side-walls",
                      "--out", f"{root}/spheric9"], "spheric9/spheric9_water_dx0.01_wc0.01.json", 8))
     # item 7, one scheme or two: the tanks with the wave scenes' scheme and two middle candidates beside their
     # default (cubic spline, h = 1.3 dx, alpha = 0.01), SPHERIC 10 at dx 0.008 and SPHERIC 9 water at dx 0.01
@@ -117,8 +119,8 @@ def issue25(root: str) -> list[Job]:
                         f"spheric10/spheric10_dx0.008_{tag}.json", 8))
         jobs.append(Job(f"spheric9_water_dx0.01_{tag}", "spheric9",
                         [PY, "benchmarks/spheric9.py", "--device", "cpu", "--liquid", "water", "--dx", "0.01",
-                         "--t-end", "31.5", "--health", "count", "--progress", "--out", f"{root}/spheric9"]
-                        + flags + ["--tag", f"_{tag}"],
+                         "--t-end", "31.5", "--health", "count", "--progress", "--no-side-walls", "--out",
+                         f"{root}/spheric9"] + flags + ["--tag", f"_{tag}"],
                         f"spheric9/spheric9_water_dx0.01_{tag}.json", 20))
     # item 8, the first peak: is it held down by the artificial compressibility? c0 twice the scene's 33.4 m/s
     jobs.append(Job("spheric10_dx0.008_c0_66.8", "spheric10",
@@ -148,16 +150,18 @@ def issue25(root: str) -> list[Job]:
                          "--out", f"{root}/ren_incident", "--box-runs", f"{root}/ren"],
                         f"ren_incident/ren_flume_dx{_g(dx)}.json", est))
     for liquid in ("oil", "glycerin"):
-        # the liquids' cost is not in the issue's table: the water's (their viscous steps may cost more)
-        spheric9(liquid, ((0.01, 8), (0.007, 17), (0.005, 35)))
+        spheric9(liquid, ((0.01, 8),))
     # item 8, SPHERIC 9's glycerin (reduction 76 % against 54 %): the 2D section leaves out the two walls across
     # the plane, 0.062 m apart, whose Stokes layers fill two thirds of the width for the glycerin (a third of a
-    # millimetre's share for the water): the same runs with their drag (--side-walls)
+    # millimetre's share for the water): the same runs with their drag (--side-walls), the scene's default since;
+    # item 1's resolutions with them (dx 0.007 ran on an H200 on 2026-12-25: the CPU's are its cross-check)
     for liquid in ("glycerin", "oil", "water"):
-        jobs.append(Job(f"spheric9_{liquid}_dx0.01_side_walls", "spheric9",
-                        [PY, "benchmarks/spheric9.py", "--device", "cpu", "--liquid", liquid, "--dx", "0.01",
-                         "--t-end", "31.5", "--health", "count", "--progress", "--side-walls", "--tag", "_side_walls",
-                         "--out", f"{root}/spheric9"], f"spheric9/spheric9_{liquid}_dx0.01_side_walls.json", 17))
+        for dx, est in ((0.01, 17), (0.005, 60), (0.007, 30)):
+            jobs.append(Job(f"spheric9_{liquid}_dx{_g(dx)}_side_walls", "spheric9",
+                            [PY, "benchmarks/spheric9.py", "--device", "cpu", "--liquid", liquid, "--dx", _g(dx),
+                             "--t-end", "31.5", "--health", "count", "--progress", "--side-walls", "--tag",
+                             "_side_walls", "--out", f"{root}/spheric9"],
+                            f"spheric9/spheric9_{liquid}_dx{_g(dx)}_side_walls.json", est))
     slosh = "sloshing_dx0.002"
     omegas = [1.0 + 0.25 * k for k in range(17)] + [5.25 + 0.25 * k for k in range(19)]
     for w in omegas:
@@ -242,8 +246,8 @@ ISSUE25_FIRST = [
     "ship_deep_case3_H0.625_dx0.02", "ship_deep_case1_H0.5_dx0.02", "ship_deep_case3_H0.5_dx0.02",
     "tank_scheme_sweep_omega2_dx0.004", "tank_scheme_sweep_omega8_dx0.004", "ren_incident_dx0.01",
     "sloshing_omega2_dx0.002", "sloshing_omega8_dx0.002",
-    "spheric9_water_dx0.005", "ship_deep_case2_H0.5_dx0.014", "ship_deep_case2_H0.625_dx0.014",
-    "ship_deep_case1_H0.625_dx0.014", "spheric9_oil_dx0.007", "spheric9_glycerin_dx0.007",
+    "spheric9_glycerin_dx0.005_side_walls", "spheric9_oil_dx0.005_side_walls", "spheric9_water_dx0.005_side_walls",
+    "ship_deep_case2_H0.5_dx0.014", "ship_deep_case2_H0.625_dx0.014", "ship_deep_case1_H0.625_dx0.014",
 ]
 """Jobs of :func:`issue25` that start first, in this order; the others follow in the plan's order."""
 

@@ -756,7 +756,30 @@ def physics_words(physics: dict | None) -> str:
 
 
 S10_CAMPAIGN = _campaign_files("spheric10/spheric10_dx*.json")
-S9_CAMPAIGN = _campaign_files("spheric9/spheric9_*_dx*.json")
+S9_GPU = f"{RESULTS}/gpu_h200_2026-12-25_ships/spheric9_side_walls"
+"""SPHERIC 9 at dx 0.007 with the side walls, the three liquids on one H200 (their dx 0.005 runs were cut)."""
+
+
+def _s9_side_walls(r: dict) -> float:
+    """The side walls' drag (1/s) a SPHERIC 9 run had: its row's field (from 2026-12-25, when they became
+    the default), the physics option of the first runs with them, else 0 (the 2D section alone)."""
+    return float(r.get("side_wall_friction", (r.get("physics") or {}).get("side_wall_friction", 0.0)) or 0.0)
+
+
+def _s9_physics(r: dict) -> dict:
+    """A SPHERIC 9 run's physics options but the side walls (its own column)."""
+    return {k: v for k, v in (r.get("physics") or {}).items() if k != "side_wall_friction"}
+
+
+def _s9_files() -> tuple[str, ...]:
+    """The campaign's SPHERIC 9 runs and the GPU's, coarse to fine."""
+    found = [str(p.relative_to(ROOT)) for p in sorted(ROOT.glob(f"{S9_GPU}/spheric9_*_dx*.json"))]
+    return tuple(sorted(_campaign_files("spheric9/spheric9_*_dx*.json") + tuple(found),
+                        key=lambda x: (-float(re.search(r"_dx([0-9.]+?)(?:_[a-z].*)?\.json$", x).group(1)),
+                                       Path(x).name, x)))
+
+
+S9_CAMPAIGN = _s9_files()
 # the boxes at the coarser resolutions of 2026-12-22 (same defaults), then the campaign's
 BOX_CAMPAIGN = ((f"{BOXES}/ren_dx0.04.json", f"{BOXES}/ren_dx0.03.json") + _campaign_files("ren/ren_dx*.json")
                 + (f"{BOXES}/ren_dx0.04_contact0.01.json",) + _campaign_files("ren/ren_contact0.01_dx*.json")
@@ -789,14 +812,17 @@ def _spheric9_convergence(*sources):
     rows = []
     for source in sources:
         r = read_json(source)["run"]
-        variant = physics_words(r.get("physics"))
-        rows.append([r["liquid"], variant, f"{r['dx']:g}", n(r["fluid_particles"]), n(r["steps"]),
-                     f(r["wall_seconds"], 0), failures((r.get("health") or {}).get("failures")),
+        side = _s9_side_walls(r)
+        variant = physics_words(_s9_physics(r)) if side or _s9_physics(r) else "no side walls (before 2026-12-25)"
+        rows.append([r["liquid"], variant, f"{side:.3g}" if side else "none", f"{r['dx']:g}", n(r["fluid_particles"]),
+                     n(r["steps"]), f(r["wall_seconds"], 0), _device_of(source, r.get("device")),
+                     failures((r.get("health") or {}).get("failures")),
                      f(r["amplitude_deg"], 2), f(r["amplitude_measured_deg"], 2), pct(r["amplitude_error"]),
                      pct(r["reduction"], 1, signed=False), pct(r["reduction_measured"], 1, signed=False),
                      pct(r["rms_relative"], 1, signed=False)])
-    return md(["liquid", "physics", "dx (m)", "fluid", "steps", "CPU s", "failed outputs", "amplitude (deg)",
-               "measured (deg)", "amplitude error", "roll reduction", "measured", "normalised rms error"], rows)
+    return md(["liquid", "physics", "side walls (1/s)", "dx (m)", "fluid", "steps", "run s", "device", "failed outputs",
+               "amplitude (deg)", "measured (deg)", "amplitude error", "roll reduction", "measured",
+               "normalised rms error"], rows)
 
 
 @table("boxes_convergence_cpu", *BOX_CAMPAIGN)
@@ -1000,7 +1026,11 @@ def _physics_of(d: dict):
 
 
 def _is_default(d: dict) -> bool:
-    """Whether a result ran the case's defaults (no physics option set)."""
+    """Whether a result ran the case's defaults (no physics option set; SPHERIC 9: and its side walls on,
+    the default since 2026-12-25)."""
+    run = d.get("run")
+    if isinstance(run, dict) and "liquid" in run:
+        return bool(_s9_side_walls(run)) and not _s9_physics(run)
     physics = _physics_of(d)
     return not (isinstance(physics, dict) and physics)
 

@@ -57,8 +57,10 @@ def main(argv=None):
     p.add_argument("--health", choices=("stop", "count"), default="stop",
                    help="stop at the first health failure (default) or count them (recorded in each run's row)")
     p.add_argument("--tag", default="", help="suffix of the output names (e.g. _wc0.01 for a physics variant)")
-    p.add_argument("--side-walls", action="store_true", help="the two walls across the plane (0.062 m apart) drag "
-                   "the liquid (warpsph.cases.tuned_tank.scene.side_wall_rate); the row's physics records the rate")
+    p.add_argument("--side-walls", action=argparse.BooleanOptionalAction, default=True,
+                   help="the two walls across the plane (0.062 m apart) drag the liquid (the scene's default since "
+                        "2026-12-25: warpsph.cases.tuned_tank.scene.side_wall_rate); each row records the rate, "
+                        "side_wall_friction (1/s, 0 with --no-side-walls)")
     add_checkpoint_arguments(p, every=CHECKPOINT_EVERY, output_dt="--output-dt", runs="DIR/<liquid>_dx<dx><tag>")
     config.add_physics_arguments(p)
     a = p.parse_args(argv)
@@ -111,8 +113,8 @@ def main(argv=None):
                    viscous_dt=scene.params.viscous_dt, acoustic_dt=scene.params.acoustic_dt,
                    health_failures=res.stats.get("health_failures"), health=res.stats.get("health"),
                    particles_lost=res.stats.get("particles_lost"),
-                   health_mode=a.health, tag=a.tag, device=res.stats["device"],
-                   physics={**physics, **({"side_wall_friction": scene.params.side_wall_friction} if a.side_walls else {})})
+                   health_mode=a.health, tag=a.tag, device=res.stats["device"], physics=physics,
+                   side_wall_friction=scene.params.side_wall_friction)
         rows.append(row)
         sys.stderr.write(f"{liq:9s} {dx:7.4f} {row['fluid_particles']:6d} {row['steps']:8d} {row['amplitude_deg']:8.2f} "
                          f"{row['amplitude_measured_deg']:8.2f} {row['reduction']:6.3f} {row['reduction_measured']:8.3f} "

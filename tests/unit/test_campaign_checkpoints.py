@@ -25,7 +25,7 @@ campaign = _load("campaign")
 def test_long_jobs_get_a_checkpoint_folder_of_their_own():
     plan = campaign.with_checkpoints(campaign.issue25("docs/results/convergence_cpu"))
     long = [j for j in plan if j.estimate_min >= campaign.CHECKPOINT_FROM_MIN]
-    assert {"hadzic_dx0.008", "spheric9_water_dx0.005", "ship_deep_case2_H0.5_dx0.014"} <= {j.name for j in long}
+    assert {"hadzic_dx0.008", "spheric9_water_dx0.005_side_walls", "ship_deep_case2_H0.5_dx0.014"} <= {j.name for j in long}
     for j in plan:
         folder = campaign.checkpoint_folder(j)
         if j in long and any(t in j.args for t in campaign.CHECKPOINTED):

@@ -33,6 +33,9 @@ def cmd_tuned_tank(argv):
     add_health(p, default="stop", count_note="and go on (the JSON summary's health)")
     water = dict(zip(("rho0", "mu"), LIQUIDS["water"]))
     physics_args(p, defaults=water, notes={k: "for water, the liquid's own for the others" for k in water})
+    p.add_argument("--side-walls", action=argparse.BooleanOptionalAction, default=True,
+                   help="the drag of the two walls across the plane, 0.062 m apart, on the liquid (default on; "
+                        "--no-side-walls: the 2D section alone)")
     a = p.parse_args(argv)
     liquid = None if a.liquid == "none" else a.liquid
     output_dt = a.output_dt or 0.01
@@ -49,7 +52,8 @@ def cmd_tuned_tank(argv):
         emit({"liquid": None, "t_end": a.t_end, "mechanics_dt": a.mechanics_dt, "csv": a.csv,
               **_comparison(analysis.compare_roll(times, roll, None))})
         return
-    scene = tuned_tank_spheric_tc9(liquid, a.dx, t_end=a.t_end, cfl=a.cfl, **physics_kwargs(a))
+    scene = tuned_tank_spheric_tc9(liquid, a.dx, t_end=a.t_end, cfl=a.cfl, side_walls=a.side_walls,
+                                   **physics_kwargs(a))
     kw = run_kwargs(a)
     kw["output_dt"] = output_dt
     kw["health"] = a.health
@@ -57,7 +61,8 @@ def cmd_tuned_tank(argv):
     cmp = analysis.compare_roll(res.times, res.series["roll"], liquid)
     te, re = empty_tank_roll(cmp.t_end, dt=a.mechanics_dt, output_dt=output_dt, device=a.device)
     empty = analysis.roll_amplitude(te, re)
-    summary(res, {"liquid": liquid, "t_end": a.t_end, **_comparison(cmp),
+    summary(res, {"liquid": liquid, "t_end": a.t_end, "side_wall_friction": scene.params.side_wall_friction,
+                  **_comparison(cmp),
                   "empty_amplitude_deg": math.degrees(empty),
                   "reduction": analysis.reduction(cmp.amplitude, empty),
                   "reduction_measured": analysis.measured_reduction(liquid, t_to=cmp.t_end),

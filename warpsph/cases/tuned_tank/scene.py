@@ -97,7 +97,7 @@ class TunedTankParams(CaseParams):
     viscous_dt: float
     """0.125 h^2 rho / mu (s): the viscous limit of the time step."""
     side_wall_friction: float = 0.0
-    """The walls across the plane's drag on the liquid (1/s; 0: left out, the default)."""
+    """The drag of the walls across the plane on the liquid (1/s; 0: left out, ``side_walls=False``)."""
 
 
 def record_path() -> str:
@@ -159,7 +159,7 @@ def side_wall_rate(liquid: str, *, fill: float = FILL, g: float = 9.81, rho: flo
 
 
 def tank_builder(liquid: str | None, dx: float, *, fill: float = FILL, friction_smoothing: float = 1.0e-3,
-                 max_roll: float = math.radians(30.0), path: str | None = None, side_walls: bool = False,
+                 max_roll: float = math.radians(30.0), path: str | None = None, side_walls: bool = True,
                  **physics) -> SceneBuilder:
     """The builder of the tank with its liquid (``liquid`` None: no fluid; its bodies are then the
     mechanics alone, :func:`empty_tank_roll`). ``side_walls``: the liquid feels the two walls across
@@ -195,7 +195,7 @@ def tank_builder(liquid: str | None, dx: float, *, fill: float = FILL, friction_
 def tuned_tank_spheric_tc9(liquid: str | None = "water", dx: float = 0.01, *, t_end: float = 31.5,
                            fill: float = FILL, friction_smoothing: float = 1.0e-3, max_roll: float = math.radians(30.0),
                            max_steps: int = 10_000_000, cfl: float = 0.25, path: str | None = None,
-                           side_walls: bool = False, **physics) -> Scene:
+                           side_walls: bool = True, **physics) -> Scene:
     """SPHERIC 9: the tank 0.900 x 0.508 m, ``fill`` (m) of ``liquid`` ("water", "oil", "glycerin"),
     rolling freely about the axis 0.470 m above its bottom under the moving mass of the record.
 
@@ -204,8 +204,11 @@ def tuned_tank_spheric_tc9(liquid: str | None = "water", dx: float = 0.01, *, t_
     ``max_steps`` steps at ``cfl`` (the run's) is refused, naming the step and the run time.
     ``max_roll`` (rad): the largest roll the domain box and the speed of sound are made for.
     ``friction_smoothing`` (rad/s): the dry friction's sign is tanh(theta' / smoothing).
-    ``side_walls``: the two walls across the plane (0.062 m apart), which a 2D section leaves out,
-    drag the liquid towards the tank's motion at :func:`side_wall_rate` (``params.side_wall_friction``).
+    ``side_walls`` (default True): the two walls across the plane (0.062 m apart), which a 2D section
+    leaves out, drag the liquid towards the tank's motion at :func:`side_wall_rate`
+    (``params.side_wall_friction``). Measured on 2026-12-25 (docs/validation/experiments.md, SPHERIC 9):
+    they take the glycerin's roll reduction from 76 % to 64 % (measured 54 %), the oil's from 67.6 %
+    to 66.8 % (66.8 %), and leave the water's within half a point; False: the 2D section alone.
     ``physics`` goes to :class:`warpsph.SceneBuilder` (rho0 and mu default to the liquid's).
     ``liquid=None`` (the empty tank) has no fluid to simulate: :func:`empty_tank_roll` integrates
     its mechanics by the same kernels.
