@@ -587,9 +587,37 @@ def _throughput_ballast_cpu(source):
 DEEP_GPU = f"{RESULTS}/gpu_h100_2026-12-22_graph_fix/deep_flume_dx0.02/ballast_table.csv"
 DEEP_GPU_014 = f"{RESULTS}/gpu_h200_2026-12-25/deep_flume_dx0.014/ballast_table.csv"
 """Cases 1-3 at H = 0.5 and 0.625 m only (issue 25 item 5's finer runs), one H200."""
-DEEP_GPUS: tuple[str, ...] = ()
-"""The GPUs' deep-flume studies the tables read: none since 2026-12-25. DEEP_GPU and DEEP_GPU_014 ran batched
-before e305b98, whose damping zones damped every member after the first (docs/results/SUPERSEDED.md)."""
+DEEP_GPUS: tuple[str, ...] = (f"{RESULTS}/gpu_h200_2026-12-25_ships/deep_flume_dx0.02/ballast_table.csv",
+                               f"{RESULTS}/gpu_h200_2026-12-25_ships/deep_flume_dx0.014/ballast_table.csv",
+                               f"{RESULTS}/gpu_h200_2026-12-25_ships/deep_flume_dx0.01/ballast_table.csv")
+"""The GPUs' deep-flume studies the tables read: the H200's of 2026-12-25 after e305b98 (DEEP_GPU and DEEP_GPU_014
+ran batched before it, whose damping zones damped every member after the first: docs/results/SUPERSEDED.md)."""
+BATCH_CAVEAT = "batched: the members past x = 16 m lose water level (float32 far along x, under test)"
+"""What a batched ship study's summary row says (docs/validation/ballast.md, "Read the batched rows with their place")."""
+
+
+DEEP_STUDY = f"{RESULTS}/gpu_h200_2026-12-25_ships"
+DEEP_STUDY_TABLES = tuple(f"{DEEP_STUDY}/deep_flume_dx{dx}/ballast_table.csv" for dx in ("0.02", "0.014", "0.01"))
+"""The deep-flume study on one H200 after the damping-zone fix, three resolutions (batches of 12, 6, 6)."""
+
+
+def _ship_series(run_json: str) -> dict[str, np.ndarray]:
+    """A ballast-sweep run's series (``runs/case<C>_H<H>.csv`` or ``.csv.gz`` beside its JSON) by column."""
+    stem = run_json[:-len(".json")]
+    source = next(x for x in (stem + ".csv.gz", stem + ".csv") if path_of(x).exists())
+    rows = [r for r in read_csv(source) if not r[next(iter(r))].startswith("#")]
+    return {k: np.array([float(r[k]) if r[k] not in ("", None) else np.nan for r in rows]) for k in rows[0]}
+
+
+def _ship_motion(run_json: str, row: dict) -> list[str]:
+    """Heel (mean roll 15-20 s), roll amplitude (sqrt 2 times the rms about the mean, 10-20 s; none once
+    capsized) and the mean level at the first gauge (2 m from the flap, 15-20 s)."""
+    s = _ship_series(run_json)
+    t, roll, level = s["t"], np.degrees(s["roll"]), s["eta_2"]
+    late, last = t >= 10.0, t >= 15.0
+    capsized = row.get("capsized_at") not in (None, "")
+    amp = "-" if capsized else f"{math.sqrt(2.0) * np.std(roll[late] - roll[late].mean()):.2f}"
+    return ["-" if capsized else f"{roll[last].mean():+.2f}", amp, f"{np.nanmean(level[last]):.3f}"]
 
 
 COUPLED = f"{RESULTS}/ballast_coupled_2026-12-19/coupled_dx0.01.json"
@@ -1074,6 +1102,31 @@ def _ship_campaign_files() -> tuple[str, ...]:
 SHIP_CAMPAIGN = _ship_campaign_files()
 
 
+@table("ship_deep_flume_study", *DEEP_STUDY_TABLES, *SHIP_CAMPAIGN)
+def _ship_deep_flume_study(*sources):
+    """Every deep-flume ship run, by case and H, coarse to fine: the H200's batches (with each ship's place
+    in its batch) and the CPU campaign's unbatched runs."""
+    runs = []
+    for source in sources:
+        if source.endswith("ballast_table.csv"):
+            folder = str(Path(source).parent)
+            for k, row in enumerate(read_csv(source)):
+                run_json = f"{folder}/runs/case{row['case']}_H{float(row['H']):g}.json"
+                where = f"H200, member {k} of {len(read_csv(source))}"
+                runs.append((row, run_json, where))
+        else:
+            row = read_json(source)["row"]
+            runs.append((row, source, "CPU, alone"))
+    rows = []
+    for row, run_json, where in sorted(runs, key=lambda r: (int(r[0]["case"]), float(r[0]["H"]), -float(r[0]["dx"]))):
+        cap = row.get("capsized_at")
+        rows.append([row["case"], f"{float(row['H']):g}", f"{float(row['dx']):g}", where,
+                     f(row["max_roll_deg"], 1), "-" if cap in (None, "") else f(cap, 2),
+                     *_ship_motion(run_json, row), row["health_failures"] or 0])
+    return md(["case", "H (m)", "dx (m)", "run", "largest roll (deg)", "capsized at (s)", "heel 15-20 s (deg)",
+               "roll amplitude 10-20 s (deg)", "level at 2 m, 15-20 s (m)", "failed outputs"], rows)
+
+
 def _date_of(source: str, record: dict | None = None) -> str:
     """A result's date: its provenance's, else its record's, else the date in its folder's name."""
     prov = _provenance_block(source) or {}
@@ -1271,6 +1324,8 @@ def _summary_ship(studies: list[tuple[tuple[str, ...], list[dict]]]) -> list[lis
             top = max(upright, key=lambda x: float(x["max_roll_deg"]))
             words.append(f"largest roll of the others {float(top['max_roll_deg']):.1f} deg (case {top['case']} "
                          f"H {float(top['H']):g})")
+        if "batch of" in str(ships[0].get("device", "")):
+            words.append(BATCH_CAVEAT)
         rows.append([f"{dx:g}", "; ".join(words), n(sum(int(x["health_failures"] or 0) for x in ships)),
                      _sweep_time(ships), _device_of(files[0], ships[0]["device"]), _dates(files)])
     return _case_rows("Ballast ship, deep flume (against the paper's statements)", rows)
@@ -1430,6 +1485,7 @@ def _best_and_worst(s10, s9_empty, s9, ren, hadzic_box, ciemito, hadzic_waves, s
                  "; ".join(f"case {x['case']} H {float(x['H']):g} capsizes at {float(x['capsized_at']):.2f} s"
                            for x in capsized) or "none capsizes",
                  ("not converged (one dx)" if resolutions == 1 else f"{resolutions} dx run (the convergence table)")
+                 + (f"; {BATCH_CAVEAT}" if "batch of" in str(ships[0].get("device", "")) else "")
                  + f"; case {worst_ship['case']} H {float(worst_ship['H']):g}: "
                  f"{worst_ship['health_failures']} failed outputs ({checks(worst_ship['health_checks'])})"])
     return md(["case", "finest run here", "best quantity", "worst quantity"], rows)
