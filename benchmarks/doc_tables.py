@@ -620,6 +620,23 @@ def _ship_motion(run_json: str, row: dict) -> list[str]:
     return ["-" if capsized else f"{roll[last].mean():+.2f}", amp, f"{np.nanmean(level[last]):.3f}"]
 
 
+BATCH_OFFSET = f"{RESULTS}/batch_offset_cpu_2026-12-25/offsets_dx0.02.json"
+
+
+@table("batch_offset", BATCH_OFFSET)
+def _batch_offset(source):
+    """One ship alone at its own place and moved along x (benchmarks/batch_offset.py)."""
+    rows = []
+    for r in read_json(source)["rows"]:
+        t = np.asarray(r["times"])
+        at = [int(np.argmin(abs(t - x))) for x in (3.0, 4.0, 5.0)]
+        rows.append([f"{r['offset']:g}", f"{r['float32_spacing']:.2g}", " / ".join(f"{r['eta_2'][k]:.3f}" for k in at),
+                     " / ".join(f"{deg(r['roll'][k]):+.2f}" for k in at),
+                     _failed_total((r.get("health") or {}).get("failures"))])
+    return md(["x offset (m)", "float32 spacing at its far end (m)", "level at 2 m, t = 3 / 4 / 5 s (m)",
+               "roll at t = 3 / 4 / 5 s (deg)", "failed outputs"], rows)
+
+
 COUPLED = f"{RESULTS}/ballast_coupled_2026-12-19/coupled_dx0.01.json"
 
 

@@ -1,10 +1,13 @@
 """Batched scenes: members placed apart never interact, and a batched sweep gives the sweep's table."""
 
+import warnings
+
 import numpy as np
 import pytest
 
 import warpsph as ws
 from warpsph.runtime import batch
+from warpsph.scene.batch import combine
 
 
 def test_batched_members_equal_their_solo_runs():
@@ -122,3 +125,17 @@ def test_health_is_counted_per_member():
     assert h1["batch_failures"] == h0["batch_failures"] and h1["batch_failures"].get("density", 0) >= 2
     assert np.max(res[0].series["max_compression"]) < 0.05
     assert np.max(res[1].series["max_compression"]) > 0.1
+
+
+def test_a_batch_far_along_x_warns():
+    # float32 positions 16 m from the origin are 1.9e-6 m apart: the deep-flume batches' members lost water
+    # level in steps at 16, 32 and 64 m (docs/validation/ballast.md); a batch that reaches there says so
+    b = ws.SceneBuilder(dim=2, dx=0.02)
+    b.add_fluid_box((0.0, 0.0), (0.2, 0.1))
+    b.add_walls(box=((0.0, 0.0), (0.2, 0.2)))
+    scene = b.build()
+    with pytest.warns(UserWarning, match="float32 positions are 1.9e-06 m apart"):
+        combine([scene], offset=20.0)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        combine([scene] * 3)
