@@ -592,7 +592,8 @@ DEEP_GPUS: tuple[str, ...] = (f"{RESULTS}/gpu_h200_2026-12-25_ships/deep_flume_d
                                f"{RESULTS}/gpu_h200_2026-12-25_ships/deep_flume_dx0.01/ballast_table.csv")
 """The GPUs' deep-flume studies the tables read: the H200's of 2026-12-25 after e305b98 (DEEP_GPU and DEEP_GPU_014
 ran batched before it, whose damping zones damped every member after the first: docs/results/SUPERSEDED.md)."""
-BATCH_CAVEAT = "batched: the members past x = 16 m lose water level (float32 far along x, under test)"
+BATCH_CAVEAT = ("batched: the members past x = 16 m lose water level and run otherwise (float32 far along x; "
+                "tested: one ship moved 70 m heels to 30 deg where it stays upright at its own place)")
 """What a batched ship study's summary row says (docs/validation/ballast.md, "Read the batched rows with their place")."""
 
 
