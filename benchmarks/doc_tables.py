@@ -786,12 +786,15 @@ def _waves_experiments(*sources):
 CAMPAIGN = f"{RESULTS}/convergence_cpu"
 
 
+def _dx_in_name(name: str) -> float:
+    """The dx of a run file named ``..._dx<DX>[_tag].json``."""
+    return float(re.search(r"_dx([0-9.]+?)(?:_[a-z].*)?\.json$", name).group(1))
+
+
 def _campaign_files(pattern: str) -> tuple[str, ...]:
     """The campaign's finished runs matching ``pattern`` (one file per run; the campaign adds them as they
     end), coarse to fine."""
-    def dx_of(path: Path) -> float:
-        return float(re.search(r"_dx([0-9.]+?)(?:_[a-z].*)?\.json$", path.name).group(1))
-    found = sorted(ROOT.glob(f"{CAMPAIGN}/{pattern}"), key=lambda p: (-dx_of(p), p.name))
+    found = sorted(ROOT.glob(f"{CAMPAIGN}/{pattern}"), key=lambda p: (-_dx_in_name(p.name), p.name))
     return tuple(str(p.relative_to(ROOT)) for p in found)
 
 
@@ -821,8 +824,7 @@ def _s9_files() -> tuple[str, ...]:
     """The campaign's SPHERIC 9 runs and the GPU's, coarse to fine."""
     found = [str(p.relative_to(ROOT)) for p in sorted(ROOT.glob(f"{S9_GPU}/spheric9_*_dx*.json"))]
     return tuple(sorted(_campaign_files("spheric9/spheric9_*_dx*.json") + tuple(found),
-                        key=lambda x: (-float(re.search(r"_dx([0-9.]+?)(?:_[a-z].*)?\.json$", x).group(1)),
-                                       Path(x).name, x)))
+                        key=lambda x: (-_dx_in_name(Path(x).name), Path(x).name, x)))
 
 
 S9_CAMPAIGN = _s9_files()
@@ -1128,9 +1130,10 @@ def _ship_deep_flume_study(*sources):
     for source in sources:
         if source.endswith("ballast_table.csv"):
             folder = str(Path(source).parent)
-            for k, row in enumerate(read_csv(source)):
+            members = read_csv(source)
+            for k, row in enumerate(members):
                 run_json = f"{folder}/runs/case{row['case']}_H{float(row['H']):g}.json"
-                where = f"H200, member {k} of {len(read_csv(source))}"
+                where = f"H200, member {k} of {len(members)}"
                 runs.append((row, run_json, where))
         else:
             row = read_json(source)["row"]

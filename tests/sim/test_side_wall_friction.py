@@ -32,8 +32,8 @@ def disc_in_tank(kappa: float, inertia: float):
 def spinning_disc(kappa: float, inertia_ratio: float = 1.0):
     """The scene (the fluid turning at OMEGA0 about the pin, the tank's inertia ``inertia_ratio`` times
     the fluid's) and the fluid's moment of inertia (kg m^2 per metre)."""
-    x = disc_in_tank(kappa, 1.0).fluid_x
-    i_fluid = float((disc_in_tank(kappa, 1.0).fluid_mass * (x[:, :2] ** 2).sum(axis=1)).sum())
+    probe = disc_in_tank(kappa, 1.0)
+    i_fluid = float((probe.fluid_mass * (probe.fluid_x[:, :2] ** 2).sum(axis=1)).sum())
     scene = disc_in_tank(kappa, inertia_ratio * i_fluid)
     v = np.zeros_like(scene.fluid_x)
     v[:, 0], v[:, 1] = -OMEGA0 * scene.fluid_x[:, 1], OMEGA0 * scene.fluid_x[:, 0]
