@@ -122,6 +122,13 @@ def issue25(root: str) -> list[Job]:
                          "--t-end", "31.5", "--health", "count", "--progress", "--no-side-walls", "--out",
                          f"{root}/spheric9"] + flags + ["--tag", f"_{tag}"],
                         f"spheric9/spheric9_water_dx0.01_{tag}.json", 20))
+    # item 8, the later plateaus 43-123 % high and the later impacts early: is it the front and back walls, 0.062 m
+    # apart, that the 2D section leaves out (they damp the sloshing)? The same runs with their drag (--side-walls)
+    for dx, est in ((0.008, 8), (0.005, 30)):
+        jobs.append(Job(f"spheric10_dx{_g(dx)}_side_walls", "spheric10",
+                        [PY, "benchmarks/spheric10.py", "--device", "cpu", "--dx", _g(dx), "--health", "count",
+                         "--progress", "--side-walls", "--tag", "_side_walls", "--out", f"{root}/spheric10"],
+                        f"spheric10/spheric10_dx{_g(dx)}_side_walls.json", est))
     # item 8, the first peak: is it held down by the artificial compressibility? c0 twice the scene's 33.4 m/s
     jobs.append(Job("spheric10_dx0.008_c0_66.8", "spheric10",
                     [PY, "benchmarks/spheric10.py", "--device", "cpu", "--dx", "0.008", "--health", "count",
@@ -156,7 +163,7 @@ def issue25(root: str) -> list[Job]:
     # millimetre's share for the water): the same runs with their drag (--side-walls), the scene's default since;
     # item 1's resolutions with them (dx 0.007 ran on an H200 on 2026-12-25: the CPU's are its cross-check)
     for liquid in ("glycerin", "oil", "water"):
-        for dx, est in ((0.01, 17), (0.005, 60), (0.007, 30)):
+        for dx, est in ((0.01, 17), (0.005, 60), (0.007, 30), (0.014, 6)):
             jobs.append(Job(f"spheric9_{liquid}_dx{_g(dx)}_side_walls", "spheric9",
                             [PY, "benchmarks/spheric9.py", "--device", "cpu", "--liquid", liquid, "--dx", _g(dx),
                              "--t-end", "31.5", "--health", "count", "--progress", "--side-walls", "--tag",
@@ -243,10 +250,14 @@ ISSUE25_FIRST = [
     # 2026-12-25, session 3: the side walls' drag on SPHERIC 9's liquids (item 8's glycerin hypothesis)
     "spheric9_glycerin_dx0.01_side_walls", "spheric9_oil_dx0.01_side_walls", "spheric9_water_dx0.01_side_walls",
     "ship_deep_case1_H0.625_dx0.02", "ship_deep_case2_H0.625_dx0.02",
+    # 2026-12-25, session 4: SPHERIC 9's third resolution with the side walls (a coarse one, minutes each), then
+    # the sloshing tank's convergence points and SPHERIC 9's finest before the ships, which a GPU runs one per
+    # process far faster than the CPU (each CPU ship is about an hour beside another job)
+    "spheric9_glycerin_dx0.014_side_walls", "spheric9_oil_dx0.014_side_walls", "spheric9_water_dx0.014_side_walls",
+    "spheric10_dx0.008_side_walls", "sloshing_omega2_dx0.002", "sloshing_omega8_dx0.002", "spheric10_dx0.005_side_walls",
+    "spheric9_glycerin_dx0.005_side_walls", "spheric9_oil_dx0.005_side_walls", "spheric9_water_dx0.005_side_walls",
     "ship_deep_case3_H0.625_dx0.02", "ship_deep_case1_H0.5_dx0.02", "ship_deep_case3_H0.5_dx0.02",
     "tank_scheme_sweep_omega2_dx0.004", "tank_scheme_sweep_omega8_dx0.004", "ren_incident_dx0.01",
-    "sloshing_omega2_dx0.002", "sloshing_omega8_dx0.002",
-    "spheric9_glycerin_dx0.005_side_walls", "spheric9_oil_dx0.005_side_walls", "spheric9_water_dx0.005_side_walls",
     "ship_deep_case2_H0.5_dx0.014", "ship_deep_case2_H0.625_dx0.014", "ship_deep_case1_H0.625_dx0.014",
 ]
 """Jobs of :func:`issue25` that start first, in this order; the others follow in the plan's order."""

@@ -106,3 +106,76 @@ def test_a_bad_rate_is_refused(bad):
     with pytest.raises(ValueError, match="side_wall_friction"):
         b.add_rigid_body(name="t", polylines=[np.array([(0, 0), (1, 0), (1, 1), (0, 0)])], thickness=DX, mass=1.0,
                          inertia=1.0, cog=(0.5, 0.5), side_wall_friction=bad)
+
+
+# -- a tank under a prescribed rotation (driven_rotation(..., side_wall_friction=kappa)) -------------------------
+
+def turning_tank(kappa: float, rate: float, t_end: float = 0.3):
+    """The fluid disc at rest inside the round wall group "tank" turned at ``rate`` (rad/s) from t = 0,
+    without gravity or viscosity: the side walls' drag is the one torque on the fluid."""
+    from warpsph.features.moving_walls.motion import record
+    from warpsph.features.moving_walls.spec import driven_rotation
+
+    b = SceneBuilder(dim=2, dx=DX, gravity=0.0, c0=10.0, mu=0.0, alpha=0.0)
+    b.add_fluid_box((-R, -R), (R, R), where=lambda p: np.hypot(p[:, 0], p[:, 1]) < R - 0.5 * DX)
+    theta = np.linspace(0.0, 2.0 * math.pi, 65)
+    b.add_walls(polyline=np.stack([R * np.cos(theta), R * np.sin(theta)], axis=1), thickness=3 * DX, name="tank")
+    t = np.linspace(0.0, t_end + 0.1, 200)
+    b.add_component(driven_rotation("tank", record(t, rate * t, unit="rad"), pivot=(0.0, 0.0),
+                                    side_wall_friction=kappa))
+    return b.build()
+
+
+def fluid_rotation(stepper):
+    """(the fluid's rotation rate about the pivot, its moment of inertia) now."""
+    s = stepper.state
+    n = stepper.solver.model.n_fluid
+    x, v = s.x.numpy()[:n, :2].astype(float), s.v.numpy()[:n, :2].astype(float)
+    m = stepper.solver.model.mass.numpy()[:n]
+    i_f = float((m * (x ** 2).sum(axis=1)).sum())
+    return float((m * (x[:, 0] * v[:, 1] - x[:, 1] * v[:, 0])).sum()) / i_f, i_f
+
+
+def test_a_turning_tank_spins_its_fluid_up_and_feels_the_reaction():
+    kappa, rate = 4.0, 1.0
+    st = Stepper(turning_tank(kappa, rate))
+    while st.t < 0.25:
+        st.step(50)
+    t = st.t
+    w, i_f = fluid_rotation(st)
+    assert w == pytest.approx(rate * (1.0 - math.exp(-kappa * t)), rel=0.02)
+    rot = next(c for c in st.solver.components if type(c).__name__ == "DrivenRotation")
+    moment = rot.series(st.state)["tank.moment"]
+    # the drag's reaction on the tank, -kappa I_f (rate - w); the round wall's pressure adds next to nothing
+    assert moment == pytest.approx(-kappa * i_f * (rate - w), rel=0.03)
+
+
+def test_without_it_a_turning_round_tank_leaves_its_fluid_at_rest():
+    st = Stepper(turning_tank(0.0, 1.0))
+    while st.t < 0.25:
+        st.step(50)
+    w, _ = fluid_rotation(st)
+    assert abs(w) < 0.01
+
+
+def test_a_turning_tank_that_does_not_hold_the_fluid_is_refused():
+    from warpsph.features.moving_walls.motion import harmonic
+    from warpsph.features.moving_walls.spec import driven_rotation
+
+    b = SceneBuilder(dim=2, dx=DX, gravity=0.0, c0=10.0)
+    b.add_fluid_box((0.0, 0.0), (0.5, 0.1))
+    b.add_walls(box=((0.0, 0.0), (0.5, 0.3)))
+    b.add_walls(polyline=np.array([(0.1, 0.15), (0.2, 0.15)]), thickness=2 * DX, name="flap")
+    b.add_component(driven_rotation("flap", harmonic(0.1, omega=1.0, unit="rad"), pivot=(0.1, 0.15),
+                                    side_wall_friction=1.0))
+    with pytest.raises(ValueError, match="must hold all of it"):
+        Stepper(b.build())
+
+
+@pytest.mark.parametrize("bad", [-1.0, math.nan, True])
+def test_a_bad_rate_of_a_rotation_is_refused(bad):
+    from warpsph.features.moving_walls.motion import harmonic
+    from warpsph.features.moving_walls.spec import driven_rotation
+
+    with pytest.raises(ValueError, match="side_wall_friction"):
+        driven_rotation("tank", harmonic(0.1, omega=1.0, unit="rad"), pivot=(0.0, 0.0), side_wall_friction=bad)

@@ -36,10 +36,14 @@ def cmd_spheric10(argv):
     p.add_argument("--sensor-points", type=int, default=5, help="points averaged over the sensor's face (default 5)")
     p.add_argument("--sensor-size", type=positive_float, default=TC10["sensor_size"],
                    help=f"width of the sensor's face in m (default {TC10['sensor_size']})")
+    p.add_argument("--side-walls", action="store_true",
+                   help="the water feels the tank's front and back walls (0.062 m apart) as a drag towards the "
+                        "tank's motion (default: the 2D section alone)")
     a = p.parse_args(argv)
     refuse_short_run(a.t_end, IMPACTS[0][0] + PLATEAU[1], what="the first impact and its plateau")
     scene = sloshing_spheric_tc10(a.dx, t_end=a.t_end, record_path=a.record, sensor_points=a.sensor_points,
-                                  sensor_size=a.sensor_size, **physics_kwargs(a, defaults=PHYSICS))
+                                  sensor_size=a.sensor_size, side_walls=a.side_walls,
+                                  **physics_kwargs(a, defaults=PHYSICS))
     kw = run_kwargs(a)
     if kw.get("output_dt") is None:
         kw["output_dt"] = 0.001

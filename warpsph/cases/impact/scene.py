@@ -24,6 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ...analysis.channel import side_wall_friction_rate
 from ...features.moving_walls.motion import read_record, record
 from ...features.moving_walls.spec import driven_rotation
 from ...references import data_path
@@ -46,9 +47,9 @@ first measured impact and its plateau (2.3 to 2.9 s): the wrong phase throughout
 README's sign holds and the sensor is on the right wall: a mirror image, the same run.)"""
 
 TC10 = dict(length=0.900, height=0.508, width=0.062, fill=0.093, sensor_height=0.093, sensor_size=0.0045,
-            rho0=998.0, mu=8.94e-4)
+            rho0=998.0, mu=8.94e-4, period=1.6366)
 """The experiment (README): inner tank (m), water depth (m), sensor 1's centre above the bottom and
-its face (m), water at 19 C (kg/m^3, Pa s)."""
+its face (m), water at 19 C (kg/m^3, Pa s), the roll's period (s, 0.85 of the first mode's)."""
 
 MAX_DENSITY_ERROR = 0.10
 """Health bound on the compression rho / rho0 - 1 of a run of this case (``run(..., max_density_error=...)``),
@@ -62,6 +63,13 @@ IMPACTS = ((2.375, 3683.0), (4.067, 3890.0), (5.672, 2663.0), (7.303, 7148.0))
 """(time s, peak Pa) of the four impacts in the README's record of sensor 1."""
 PEAK_STD = 700.0
 """Standard deviation (Pa) of the first impact's peak over the experiment's 100 repeats (README)."""
+
+
+def side_wall_rate(*, rho: float = TC10["rho0"], mu: float = TC10["mu"]) -> float:
+    """The drag (1/s) of the tank's front and back walls, ``TC10["width"]`` apart, on the water oscillating
+    at the roll's frequency (:func:`warpsph.analysis.channel.side_wall_friction_rate`): 0.043 1/s for the
+    experiment's water, whose Stokes layers (0.7 mm) are thin beside the width."""
+    return side_wall_friction_rate(TC10["width"], mu / rho, 2.0 * math.pi / TC10["period"])
 
 
 def measured_roll(path: str | None = None) -> tuple[np.ndarray, np.ndarray]:
@@ -107,6 +115,8 @@ class Spheric10Params(CaseParams):
     """Largest |roll rate| of the record's spline (rad/s)."""
     wall_pressure_floor: float | None
     """Smallest wall pressure of the Adami extrapolation (Pa); None: none."""
+    side_wall_friction: float = 0.0
+    """Drag rate of the front and back walls on the water (1/s, :func:`side_wall_rate`); 0: the 2D section alone."""
 
 
 def sloshing_spheric_tc10(dx: float = 0.004, *, t_end: float | None = None, record_path: str | None = None,
@@ -114,7 +124,7 @@ def sloshing_spheric_tc10(dx: float = 0.004, *, t_end: float | None = None, reco
                           fill: float = TC10["fill"], sensor_height: float = TC10["sensor_height"],
                           sensor_size: float = TC10["sensor_size"], sensor_points: int = 5,
                           fall_height: float = TC10["height"], wall_pressure_floor: float | None = 0.0,
-                          **physics) -> Scene:
+                          side_walls: bool = False, **physics) -> Scene:
     """The SPHERIC 10 tank of the module docstring, rolled by the measured record.
 
     ``t_end`` (s): the end of the run this scene is for; a record that ends before it is refused
@@ -132,6 +142,8 @@ def sloshing_spheric_tc10(dx: float = 0.004, *, t_end: float | None = None, reco
     at the impacts: at dx = 0.01 m a particle met the left wall at 3.05 m/s at the third impact and
     the water there was compressed by 10.4 % (2026-12-16, docs/validation/experiments.md (SPHERIC 10)).
     ``wall_pressure_floor`` (Pa, default 0): as in :func:`warpsph.scenes.sloshing_tank`, walls only push.
+    ``side_walls``: the water feels the front and back walls, 0.062 m apart, as a drag towards the
+    tank's motion (:func:`side_wall_rate`; off by default: the 2D section alone).
     ``physics`` goes to :class:`warpsph.SceneBuilder`.
 
     Series: ``roll`` (rad, the record's convention), ``p1`` (Pa, sensor 1 averaged over its face),
@@ -179,7 +191,8 @@ def sloshing_spheric_tc10(dx: float = 0.004, *, t_end: float | None = None, reco
     b = SceneBuilder(dim=2, dx=dx, wall_pressure_floor=wall_pressure_floor, **physics)
     b.add_fluid_box((-0.5 * length, 0.0), (0.5 * length, fill))
     b.add_walls(box=((-0.5 * length, 0.0), (0.5 * length, height)), name="tank")
-    b.add_component(driven_rotation("tank", motion, pivot=(0.0, 0.0), name="tank"))
+    kappa = side_wall_rate(rho=float(b.physics.rho0), mu=float(b.physics.mu)) if side_walls else 0.0
+    b.add_component(driven_rotation("tank", motion, pivot=(0.0, 0.0), name="tank", side_wall_friction=kappa))
     centre = (-0.5 * length, float(sensor_height))
     b.add_component(ComponentSpec("warpsph.cases.impact.series", "SensorSeries",
                                   dict(rotation="tank", centre=centre, size=float(sensor_size),
@@ -192,6 +205,6 @@ def sloshing_spheric_tc10(dx: float = 0.004, *, t_end: float | None = None, reco
                              sensor_centre=centre, record_sign=float(record_sign), sensor_size=float(sensor_size),
                              sensor_points=int(sensor_points),
                              record=path, record_end=motion.end, roll_max=q_max, roll_rate_max=dq_max,
-                             wall_pressure_floor=wall_pressure_floor)
+                             wall_pressure_floor=wall_pressure_floor, side_wall_friction=kappa)
     return scene.replace(domain=rolled_domain(scene, pivot=(0.0, 0.0), max_angle=q_max), params=params)
 

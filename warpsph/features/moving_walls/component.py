@@ -56,7 +56,7 @@ class DrivenRotation(_Driven, Component):
     def moved_groups(self) -> list[str]:
         return [self.group.name]
 
-    def __init__(self, solver, *, group, pivot, motion, name):
+    def __init__(self, solver, *, group, pivot, motion, name, side_wall_friction: float = 0.0):
         super().__init__(solver)
         sc = solver.model.scene
         g = _group(solver, group)
@@ -69,12 +69,48 @@ class DrivenRotation(_Driven, Component):
         self.name = name
         self._drive(motion)
         self.passes = [f"driven_rotation({group}: {motion.source})"]
+        self.side_wall_friction = float(side_wall_friction)
+        """Drag rate of the walls across the plane on the fluid (1/s); 0: none."""
+        if self.side_wall_friction:
+            self._check_holds_fluid(sc, g)
+            self.passes.append(f"side_wall_friction({group}: {self.side_wall_friction:.4g} 1/s)")
+
+    def _check_holds_fluid(self, scene, g):
+        """The drag acts on all the scene's fluid: refuse fluid outside the group's extent at angle 0."""
+        w = np.asarray(scene.wall_x[g.start:g.start + g.count], dtype=float)[:, :2]
+        lo, hi = w.min(axis=0), w.max(axis=0)
+        fx = np.asarray(scene.fluid_x, dtype=float)[:, :2]
+        outside = np.any((fx < lo) | (fx > hi), axis=1)
+        if outside.any():
+            raise ValueError(f"side_wall_friction of the rotation {self.name!r}: {int(outside.sum())} fluid particles "
+                             f"lie outside its wall group's extent {lo.round(4).tolist()}..{hi.round(4).tolist()} m "
+                             f"(e.g. at {fx[outside][0].round(4).tolist()}); the drag acts on all the scene's fluid, "
+                             "so the tank must hold all of it (a batch of such tanks is not supported: run them one "
+                             "by one)")
 
     def kinematics(self, state):
         s = self.solver
         wp.launch(motion_kernels.rotate_walls, dim=self.group.count,
                   inputs=[self.body_r, self.first, wp.vec3(*self.pivot.astype(np.float32)), self.params, s.clock,
                           state.x, state.v, s.v_eval, state.a], device=s.model.device)
+
+    def after_forces(self, state):
+        if self.side_wall_friction:
+            s = self.solver
+            wp.launch(motion_kernels.drag_by_side_walls, dim=s.model.n_fluid,
+                      inputs=[state.x, s.v_eval, wp.vec3(*self.pivot.astype(np.float32)), self.params, s.clock,
+                              float(self.side_wall_friction), state.a], device=s.model.device)
+
+    def side_wall_moment(self, state, t: float) -> float:
+        """The moment (N m per metre, CCW about the pivot) of the side walls' drag on the tank: the
+        reaction of kappa m (v - v_tank) on every fluid particle, at the state's velocities."""
+        n = self.solver.model.n_fluid
+        r = state.x.numpy()[:n, :2].astype(np.float64) - self.pivot[:2]
+        v = state.v.numpy()[:n, :2].astype(np.float64)
+        m = self.solver.model.mass.numpy()[:n].astype(np.float64)
+        dth = float(self.motion.evaluate(t)[1])
+        dv = v - dth * np.stack([-r[:, 1], r[:, 0]], axis=1)
+        return float(self.side_wall_friction * np.sum(m * (r[:, 0] * dv[:, 1] - r[:, 1] * dv[:, 0])))
 
     def angle(self, t):
         self._check_end(t)
@@ -87,6 +123,8 @@ class DrivenRotation(_Driven, Component):
         f = s.wall_force.numpy()[g.start:g.start + g.count].astype(np.float64)
         x = state.x.numpy()[self.first:self.first + g.count].astype(np.float64) - self.pivot
         moment = float(np.sum(x[:, 0] * f[:, 1] - x[:, 1] * f[:, 0]))
+        if self.side_wall_friction:
+            moment += self.side_wall_moment(state, t)
         return {f"{self.name}.angle": self.angle(t), f"{self.name}.moment": moment}
 
 
@@ -127,14 +165,16 @@ class RotationReader(Component):
 class PrescribedRotation(DrivenRotation):
     """A :class:`DrivenRotation` by theta = A r(t) sin(omega t + phase) (see :func:`prescribed_rotation`)."""
 
-    def __init__(self, solver, *, group, pivot, amplitude, omega, phase, ramp_time, name, start_time=0.0):
+    def __init__(self, solver, *, group, pivot, amplitude, omega, phase, ramp_time, name, start_time=0.0,
+                 side_wall_friction=0.0):
         motion = Motion(HARMONIC, "rad", amplitude=float(amplitude), omega=float(omega), phase=float(phase),
                         ramp_time=float(ramp_time), start=float(start_time),
                         source=f"harmonic {amplitude:g} rad at {omega:g} rad/s"
                         + (f" from t = {start_time:g} s" if start_time else ""))
-        super().__init__(solver, group=group, pivot=pivot, motion=motion, name=name)
+        super().__init__(solver, group=group, pivot=pivot, motion=motion, name=name,
+                         side_wall_friction=side_wall_friction)
         self.amplitude, self.omega, self.phase, self.ramp_time = amplitude, omega, phase, ramp_time
-        self.passes = [f"prescribed_rotation({group})"]
+        self.passes[0] = f"prescribed_rotation({group})"
 
 
 class DrivenTranslation(_Driven, Component):

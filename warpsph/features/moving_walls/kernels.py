@@ -144,3 +144,23 @@ def translate_walls(
     v[w] = vel
     v_eval[w] = vel
     a[w] = float(st[2]) * direction
+
+
+@wp.kernel
+def drag_by_side_walls(
+    x: wp.array(dtype=wp.vec3),
+    v_eval: wp.array(dtype=wp.vec3),
+    pivot: wp.vec3,
+    motion: MotionParams,
+    clock: wp.array(dtype=wp.float64),
+    kappa: float,
+    a: wp.array(dtype=wp.vec3),
+):
+    """The walls beside a rotating tank's 2D section drag fluid particle tid towards the tank's
+    rigid velocity at its place: a -= kappa (v - theta' e_z x (x - pivot)). The tank's motion is
+    prescribed, so the reaction changes nothing in the run (the moment series adds it)."""
+    i = wp.tid()
+    dth = float(motion_state(clock[T], motion)[1])
+    r = x[i] - pivot
+    v_wall = wp.vec3(-dth * r[1], dth * r[0], 0.0)
+    a[i] = a[i] - kappa * (v_eval[i] - v_wall)

@@ -18,14 +18,16 @@ from .motion import Motion
 
 
 def prescribed_rotation(group: str, *, pivot, amplitude: float, omega: float, phase: float = 0.0,
-                        ramp_time: float = 0.0, start_time: float = 0.0, name: str | None = None) -> ComponentSpec:
+                        ramp_time: float = 0.0, start_time: float = 0.0, name: str | None = None,
+                        side_wall_friction: float = 0.0) -> ComponentSpec:
     """Spec of a wall group rotating about ``pivot`` (x, y) with theta = A r(t) sin(omega t + phase).
 
     ``amplitude`` in rad, ``omega`` in rad/s, ``ramp_time`` (s) of the smooth start (0: none),
     ``start_time`` (s): the walls wait at theta = 0 until then and the motion runs in t - start_time. The
     group's particles are where the scene put them at theta = 0. Series (``name`` defaults to the
     group's): ``NAME.angle`` (rad) and ``NAME.moment`` (N m, per unit depth in 2D: the fluid's moment
-    on the group about the pivot, positive counter-clockwise, paper eq. 16).
+    on the group about the pivot, positive counter-clockwise, paper eq. 16). ``side_wall_friction``
+    as in :func:`driven_rotation`.
     """
     for key, val in (("amplitude", amplitude), ("omega", omega), ("phase", phase), ("ramp_time", ramp_time),
                      ("start_time", start_time)):
@@ -47,6 +49,7 @@ def prescribed_rotation(group: str, *, pivot, amplitude: float, omega: float, ph
     if start_time:
         # only when set: the specs of the scenes without a wait stay as they were
         kwargs["start_time"], placement["start_time"] = float(start_time), "fixed"
+    _add_side_walls(kwargs, placement, side_wall_friction)
     return ComponentSpec("warpsph.features.moving_walls.component", "PrescribedRotation", kwargs,
                          placement=placement)
 
@@ -68,11 +71,29 @@ def rotation_angle(t, amplitude, omega, phase=0.0, ramp_time=0.0):
     return th, dth, ddth
 
 
-def driven_rotation(group: str, motion: Motion, *, pivot, name: str | None = None) -> ComponentSpec:
+def _add_side_walls(kwargs: dict, placement: dict, side_wall_friction) -> None:
+    """Adds a rotation's side-wall friction to its spec's arguments, only when set (the specs of the
+    scenes without it stay as they were)."""
+    if isinstance(side_wall_friction, bool) or not (isinstance(side_wall_friction, (int, float))
+                                                    and np.isfinite(side_wall_friction) and side_wall_friction >= 0):
+        raise ValueError(f"side_wall_friction={side_wall_friction!r} must be a rate >= 0 in 1/s (0: no side walls; "
+                         "warpsph.analysis.channel.side_wall_friction_rate gives it)")
+    if side_wall_friction:
+        kwargs["side_wall_friction"], placement["side_wall_friction"] = float(side_wall_friction), "fixed"
+
+
+def driven_rotation(group: str, motion: Motion, *, pivot, name: str | None = None,
+                    side_wall_friction: float = 0.0) -> ComponentSpec:
     """Spec of a wall group rotating about ``pivot`` (x, y) by the angle ``motion`` (rad, counter-clockwise).
 
     The group's particles are where the scene put them at angle 0. Series as
     :func:`prescribed_rotation`: ``NAME.angle`` (rad) and ``NAME.moment`` (N m per metre in 2D, CCW).
+
+    ``side_wall_friction`` (1/s, default 0: none): the group is a tank whose 2D section stands for a
+    narrow one, and the two walls across the plane drag all of the scene's fluid towards the tank's
+    rigid motion, a = -kappa (v - v_tank(x)) (as ``SceneBuilder.add_rigid_body(side_wall_friction=...)``
+    for a free tank; :func:`warpsph.analysis.channel.side_wall_friction_rate` gives kappa). The
+    tank must hold all the fluid; ``NAME.moment`` then includes the drag's reaction.
     """
     if not isinstance(motion, Motion) or motion.unit != "rad":
         raise ValueError(f"motion={motion!r} must be a Motion of an angle (unit 'rad'): motion.harmonic(..., "
@@ -80,9 +101,10 @@ def driven_rotation(group: str, motion: Motion, *, pivot, name: str | None = Non
     pivot = np.asarray(pivot, dtype=float).ravel()
     if pivot.shape != (2,) or not np.isfinite(pivot).all():
         raise ValueError(f"pivot={pivot.tolist()} must be a finite 2D point (x, y)")
-    return ComponentSpec("warpsph.features.moving_walls.component", "DrivenRotation",
-                         dict(group=group, pivot=pivot, motion=motion, name=name or group),
-                         placement=dict(group="name", pivot="point", motion="fixed", name="name"))
+    kwargs = dict(group=group, pivot=pivot, motion=motion, name=name or group)
+    placement = dict(group="name", pivot="point", motion="fixed", name="name")
+    _add_side_walls(kwargs, placement, side_wall_friction)
+    return ComponentSpec("warpsph.features.moving_walls.component", "DrivenRotation", kwargs, placement=placement)
 
 
 def driven_translation(group: str, motion: Motion, *, direction=(1.0, 0.0), name: str | None = None) -> ComponentSpec:
