@@ -842,6 +842,9 @@ def _spheric10_convergence(*sources):
         imp = d["comparison"]["impacts"]
         first = imp[0]
         variant = physics_words(d.get("physics"))
+        if d.get("side_wall_friction"):
+            # the front and back walls' drag (benchmarks/spheric10.py --side-walls, from 2026-12-25)
+            variant = ("" if variant == "defaults" else variant + ", ") + f"side walls {d['side_wall_friction']:.3g} 1/s"
         rows.append([variant, f"{d['dx']:g}", n(d["fluid"]), n(d["steps"]), f(d["wall_s"], 0),
                      failures(d["health"]["failures"]), f"{max(abs(i['dt']) for i in imp):.3f}",
                      f"{first['peak_sim'] / 1e3:.2f} ({first['peak_sim_raw'] / 1e3:.2f} raw)",
@@ -1075,10 +1078,12 @@ def _physics_of(d: dict):
 
 def _is_default(d: dict) -> bool:
     """Whether a result ran the case's defaults (no physics option set; SPHERIC 9: and its side walls on,
-    the default since 2026-12-25)."""
+    the default since 2026-12-25; SPHERIC 10: and its side walls off, its default)."""
     run = d.get("run")
     if isinstance(run, dict) and "liquid" in run:
         return bool(_s9_side_walls(run)) and not _s9_physics(run)
+    if d.get("side_wall_friction"):
+        return False
     physics = _physics_of(d)
     return not (isinstance(physics, dict) and physics)
 
