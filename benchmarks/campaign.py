@@ -129,6 +129,13 @@ def issue25(root: str) -> list[Job]:
                         [PY, "benchmarks/spheric10.py", "--device", "cpu", "--dx", _g(dx), "--health", "count",
                          "--progress", "--side-walls", "--tag", "_side_walls", "--out", f"{root}/spheric10"],
                         f"spheric10/spheric10_dx{_g(dx)}_side_walls.json", est))
+    # ... and how far a run moves under round-off alone (the fluid sorted by cell every 128 steps: the sums in
+    # another order), with and without the walls, so that the walls' change can be told from a run's own spread
+    for tag, flags in (("reorder128", []), ("side_walls_reorder128", ["--side-walls"])):
+        jobs.append(Job(f"spheric10_dx0.008_{tag}", "spheric10",
+                        [PY, "benchmarks/spheric10.py", "--device", "cpu", "--dx", "0.008", "--health", "count",
+                         "--progress", "--reorder-every", "128", *flags, "--tag", f"_{tag}", "--out",
+                         f"{root}/spheric10"], f"spheric10/spheric10_dx0.008_{tag}.json", 8))
     # item 8, the first peak: is it held down by the artificial compressibility? c0 twice the scene's 33.4 m/s
     jobs.append(Job("spheric10_dx0.008_c0_66.8", "spheric10",
                     [PY, "benchmarks/spheric10.py", "--device", "cpu", "--dx", "0.008", "--health", "count",

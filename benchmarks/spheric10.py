@@ -47,6 +47,9 @@ def main(argv=None):
     p.add_argument("--out", default=None, help="folder for the JSON files, the .npz and the figure")
     p.add_argument("--side-walls", action="store_true", help="the water feels the tank's front and back walls "
                    "(0.062 m apart) as a drag towards the tank's motion (default: the 2D section alone)")
+    p.add_argument("--reorder-every", type=int, default=None, help="sort the fluid by grid cell every this many "
+                   "steps (default: the device's; another cadence changes only the order of the sums: a probe of "
+                   "a run's own spread)")
     p.add_argument("--tag", default="", help="suffix of the output names (e.g. _sign-1)")
     p.add_argument("--progress", action="store_true", help="print each run's progress line on stderr")
     p.add_argument("--force", action="store_true", help="run every dx again, even those whose result file in --out "
@@ -100,7 +103,8 @@ def main(argv=None):
                                       **physics)
         smooth = 4.0 * scene.params.fill / scene.c0 if a.smooth is None else a.smooth
         res = run(scene, t_end=a.t_end, output_dt=a.output_dt, device=a.device, progress=a.progress,
-                  max_density_error=MAX_DENSITY_ERROR, health=a.health)
+                  max_density_error=MAX_DENSITY_ERROR, health=a.health,
+                  **({} if a.reorder_every is None else {"reorder_every": a.reorder_every}))
         t, p1 = res.times, res.series["p1"]
         cmp = compare(t, p1, measured, smooth=smooth, t_end=a.t_end) if a.t_end >= IMPACTS[0][0] + 0.4 else None
         command = [os.path.basename(sys.executable), "benchmarks/spheric10.py"] + list(argv or sys.argv[1:])
@@ -108,7 +112,7 @@ def main(argv=None):
                    date=datetime.date.today().isoformat(), device=res.stats["device"], dx=dx, h=scene.h, c0=scene.c0,
                    fluid=scene.n_fluid, walls=len(scene.wall_x), steps=res.stats["steps"],
                    wall_s=res.stats["wall_seconds"], t_end=a.t_end, output_dt=a.output_dt, smooth=smooth,
-                   record_sign=a.record_sign, side_wall_friction=scene.params.side_wall_friction, physics=physics, health=res.stats.get("health"), health_mode=a.health,
+                   record_sign=a.record_sign, reorder_every=a.reorder_every, side_wall_friction=scene.params.side_wall_friction, physics=physics, health=res.stats.get("health"), health_mode=a.health,
                    comparison=cmp)
         table.append(doc)
         g, pf = ringing_filter(t, p1, smooth)
