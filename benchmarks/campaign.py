@@ -212,6 +212,15 @@ def issue25(root: str) -> list[Job]:
                              "--periods", "5", "--skip", "timing,convergence", "--budget-s", "1e9", "--no-figures",
                              "--progress", "--out", f"{root}/{study}"] + flags,
                             f"{study}/runs/sweep_omega{_g(w)}_dx0.004.json", 2))
+    # the GPU's batched sloshing sweeps lay their tanks up to about 12 m along x: one tank alone at its own place,
+    # at 11 m and at 30 m (benchmarks/batch_offset.py), off resonance and at it, so that a member's place can be
+    # told from the run's own spread (A1 +- 3 % at omega 4, dx 0.004, benchmarks/resonant_ensemble.py)
+    for w in (2.0, 4.0, 8.0):
+        jobs.append(Job(f"batch_offset_sloshing_omega{_g(w)}_dx0.004", "batch_offset",
+                        [PY, "benchmarks/batch_offset.py", "--scene", "sloshing", "--omega", _g(w), "--dx", "0.004",
+                         "--periods", "5", "--offsets", "0,11,30", "--out",
+                         f"{root}/batch_offset/sloshing_omega{_g(w)}_dx0.004.json"],
+                        f"batch_offset/sloshing_omega{_g(w)}_dx0.004.json", 8))
     # the estimates measured (2026-12-25: dx 0.02 ran 4.5 s of its 20 in 850 s beside two other jobs), not the
     # issue's table's 22 and 61 min: the jobs of 30 min or more get checkpoints and resume across sessions
     for dx, Hs, est in ((0.02, (0.25, 0.375, 0.5, 0.625), 35), (0.014, (0.5, 0.625), 100)):
