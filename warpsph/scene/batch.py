@@ -28,12 +28,12 @@ from ..config import physics_names
 from .scene import BatchLayout, ComponentSpec, Scene, WallGroup
 
 SHARED = ("dim", "dx", "h", "c0")
-FLOAT32_FAR = 16.0
-"""|x| (m) beyond which a batch warns: float32 positions there are 1.9e-6 m apart or more, and a step's drift
-of a few micrometres loses digits (the deep-flume ships' levels fell in steps at 16, 32 and 64 m)."""
 """What every member of a batch shares besides its physics options: one solver, one set of kernel
 constants. Every option of :class:`warpsph.config.PhysicsOptions` must agree too, but those that
 only choose c0 (``c0``, ``v_max``, ``c0_factor``: the resolved ``c0`` is compared instead)."""
+FLOAT32_FAR = 16.0
+"""|x| (m) beyond which a batch warns: float32 positions there are 1.9e-6 m apart or more, and a step's drift
+of a few micrometres loses digits (the deep-flume ships' levels fell in steps at 16, 32 and 64 m)."""
 
 _C0_CHOICE = ("c0", "v_max", "c0_factor")
 
