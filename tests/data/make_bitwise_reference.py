@@ -4,7 +4,8 @@ The three runs (a hydrostatic tank, a sloshing tank, a ballast ship in waves, CP
 recorded before the package was reorganised (issue "One house") and recorded again on 2026-12-16,
 after three changes meant to change the numbers: the harmonic rotation evaluated in float64 (one
 rotation kernel), the fluid's pressure floored where it meets a floored wall (drying walls) and the
-health series max_expansion and max_mach. A refactor must leave every series and the final
+health series max_expansion and max_mach; and again on 2026-12-25 for the compensated drift of the
+fluid's positions (``State.x_lo``: the series moved by 1e-4 of their size or less). A refactor must leave every series and the final
 particle state bit-identical. Rerun this script only when a change is meant to change the numbers,
 and say so in the commit.
 

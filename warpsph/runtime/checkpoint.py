@@ -47,7 +47,10 @@ import warp as wp
 from ..config import fixed_run_options
 from ..sim.device import pick_device
 
-STATE_ARRAYS = ("x", "v", "rho", "a", "drho", "body_q", "body_qd")
+STATE_ARRAYS = ("x", "x_lo", "v", "rho", "a", "drho", "body_q", "body_qd")
+OPTIONAL = ("state_a.x_lo", "state_b.x_lo")
+"""Arrays a checkpoint written before they existed lacks: they restore as zeros (the positions' remainder
+came with 2026-12-25's compensated drift; before it the remainder was dropped every step, i.e. zero)."""
 SOLVER_ARRAYS = ("clock", "steps", "v_eval", "rho_eval", "p", "wall_viscous_v", "wall_force", "maxima",
                  "fluid_ids")
 FIXED_ARGS = fixed_run_options()
@@ -180,10 +183,13 @@ def restore(payload: dict, solver, state_a, state_b, health) -> tuple[list[dict]
     """Copy a checkpoint's arrays back into a freshly built run; returns the series rows so far
     and the run loop's counters."""
     targets = _device_arrays(solver, state_a, state_b, health)
-    missing = [k for k in targets if k not in payload]
+    missing = [k for k in targets if k not in payload and k not in OPTIONAL]
     if missing:
         raise ValueError(f"the checkpoint lacks {missing}: it was written by a different scene or version")
     for name, arr in targets.items():
+        if name not in payload:  # one of OPTIONAL
+            arr.zero_()
+            continue
         src = payload[name]
         if src.shape[0] != arr.shape[0]:
             raise ValueError(f"checkpoint array {name} has {src.shape[0]} entries, the run {arr.shape[0]}")

@@ -292,7 +292,8 @@ class Health:
             if counts[1] > 0 or counts[3] > 0:
                 wp.launch(health_kernels.park_outside, dim=m.n_fluid,
                           inputs=[lo, hi, m.dim, wp.vec3(*self.parking.astype(np.float32)), float(self.spacing),
-                                  m.params, state.x, state.v, state.rho, state.a, state.drho, s.fluid_ids,
+                                  m.params, state.x, state.x_lo, state.v, state.rho, state.a, state.drho,
+                                  s.fluid_ids,
                                   self.parked, self.counts], device=d)
                 counts = self.counts.numpy()
             lost = int(counts[3])

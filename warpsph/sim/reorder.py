@@ -56,7 +56,7 @@ class CellReorder:
         wp.launch(rk.cell_keys, dim=nf, inputs=[state.x, self.lo, 1.0 / m.cell, wp.vec3i(*m.grid_dims),
                                                  self.keys, self.order], device=d)
         wp.utils.radix_sort_pairs(self.keys, self.order, nf)
-        for arr in (state.x, state.v, state.a, s.v_eval):
+        for arr in (state.x, state.x_lo, state.v, state.a, s.v_eval):
             wp.launch(rk.gather_vec3, dim=nf, inputs=[arr, self.order, self.v3], device=d)
             wp.copy(arr, self.v3, count=nf)
         for arr in (state.rho, state.drho, m.mass, s.rho_eval, s.p):

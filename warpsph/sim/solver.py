@@ -344,8 +344,9 @@ class Solver:
         m = self.model
         wp.launch(integrate.begin_step, dim=1, inputs=[self.clock, self.steps], device=m.device)
         self.launch_parts(integrate.kick_drift, m.n_fluid,
-                          lambda first, k: [state_in.x, state_in.v, state_in.rho, state_in.a, state_in.drho,
-                                            self.clock, m.params, state_out.x, state_out.v, state_out.rho,
+                          lambda first, k: [state_in.x, state_in.x_lo, state_in.v, state_in.rho, state_in.a,
+                                            state_in.drho, self.clock, m.params, state_out.x, state_out.x_lo,
+                                            state_out.v, state_out.rho,
                                             self.v_eval, self.rho_eval, self.p, first])
         for c in self.components:
             c.begin_step(state_in, state_out)

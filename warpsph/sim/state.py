@@ -16,6 +16,11 @@ class State:
         d = model.device
         self.x = _vec3(np.concatenate([scene.fluid_x, scene.wall_x]), d)
         """Positions (m)."""
+        self.x_lo = wp.zeros(model.n_fluid, dtype=wp.vec3, device=d)
+        """The fluid's positions' remainder below float32 (m), shape (n_fluid,): the true position is
+        x + x_lo. The drift adds each step's v dt to it (compensated summation), so that a slow
+        particle far from the origin, whose step is below the spacing of float32 there (7.6e-6 m at
+        100 m), still moves; kernels read x alone."""
         self.v = _vec3(np.concatenate([scene.fluid_v, np.zeros((model.n_wall, 3))]), d)
         """Velocities (m/s); for walls the wall's own velocity."""
         rho_w = np.full(model.n_wall, scene.rho0)

@@ -253,6 +253,7 @@ def park_outside(
     spacing: float,
     prm: FluidParams,
     x: wp.array(dtype=wp.vec3),
+    x_lo: wp.array(dtype=wp.vec3),
     v: wp.array(dtype=wp.vec3),
     rho: wp.array(dtype=float),
     a: wp.array(dtype=wp.vec3),
@@ -282,6 +283,7 @@ def park_outside(
         slot = wp.atomic_add(counts, PARKED, 1)
         parked[ids[i]] = slot + 1
     x[i] = parking - wp.vec3(spacing * float(slot), 0.0, 0.0)
+    x_lo[i] = wp.vec3(0.0)
     v[i] = wp.vec3(0.0)
     a[i] = wp.vec3(0.0)
     rho[i] = prm.rho0

@@ -45,9 +45,23 @@ def equation_of_state(rho: wp.array(dtype=float), prm: FluidParams, p: wp.array(
     p[i] = pressure_from_density(rho[i], prm)
 
 
+@wp.func
+def drift(x: wp.vec3, x_lo: wp.vec3, step: wp.vec3):
+    """(x, x_lo) after adding ``step`` to the position x + x_lo, compensated (Knuth's TwoSum per
+    component): x holds the float32 sum, x_lo what it could not hold, so that steps far below x's
+    spacing add up instead of being rounded away."""
+    d = step + x_lo
+    s = x + d
+    xs = s - d
+    ds = s - xs
+    lo = (x - xs) + (d - ds)
+    return s, lo
+
+
 @wp.kernel
 def kick_drift(
     x_in: wp.array(dtype=wp.vec3),
+    x_lo_in: wp.array(dtype=wp.vec3),
     v_in: wp.array(dtype=wp.vec3),
     rho_in: wp.array(dtype=float),
     a_in: wp.array(dtype=wp.vec3),
@@ -55,6 +69,7 @@ def kick_drift(
     clock: wp.array(dtype=wp.float64),
     prm: FluidParams,
     x_out: wp.array(dtype=wp.vec3),
+    x_lo_out: wp.array(dtype=wp.vec3),
     v_half: wp.array(dtype=wp.vec3),
     rho_half: wp.array(dtype=float),
     v_eval: wp.array(dtype=wp.vec3),
@@ -62,12 +77,15 @@ def kick_drift(
     p: wp.array(dtype=float),
     first: int,
 ):
-    """First half kick and full drift of fluid particle i = first + tid; predicts v and rho at the step's end."""
+    """First half kick and full drift of fluid particle i = first + tid (compensated, :func:`drift`);
+    predicts v and rho at the step's end."""
     i = first + wp.tid()
     dt = float(clock[DT])
     a = a_in[i]
     vh = v_in[i] + (0.5 * dt) * a
-    x_out[i] = x_in[i] + dt * vh
+    x_new, lo_new = drift(x_in[i], x_lo_in[i], dt * vh)
+    x_out[i] = x_new
+    x_lo_out[i] = lo_new
     v_half[i] = vh
     v_eval[i] = vh + (0.5 * dt) * a
     rh = rho_in[i] + (0.5 * dt) * drho_in[i]
