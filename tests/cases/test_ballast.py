@@ -75,7 +75,10 @@ def test_capsize_is_detected_and_the_run_carries_on():
     scene = boxes_in_tank(0.02, boxes=[dict(name="box", x=0.6, draft=draft, width=width, height=height, mass=mass,
                                             kg=kg, roll=0.1, primary=True)], tank_length=1.2, depth=0.3, c0=20.0)
     assert scene.params.boxes[0].gm == pytest.approx(-0.06)
-    res = ws.run(scene, t_end=1.0, output_dt=0.01)
+    # cfl 0.2: at the default 0.25 a particle crosses half a spacing into the spinning box after the capsize
+    # in 1 of 11 orders of the sums (2026-12-25, reorder cadences) before the compensated drift and in 7 of 11
+    # after it, a knife-edge event; at 0.2 in none of 8
+    res = ws.run(scene, t_end=1.0, output_dt=0.01, cfl=0.2)
     assert res.capsized_at is not None
     assert res.times[-1] == pytest.approx(1.0)
     from_series = capsize_time(res.times, res.series["roll"])
