@@ -587,19 +587,20 @@ def _throughput_ballast_cpu(source):
 DEEP_GPU = f"{RESULTS}/gpu_h100_2026-12-22_graph_fix/deep_flume_dx0.02/ballast_table.csv"
 DEEP_GPU_014 = f"{RESULTS}/gpu_h200_2026-12-25/deep_flume_dx0.014/ballast_table.csv"
 """Cases 1-3 at H = 0.5 and 0.625 m only (issue 25 item 5's finer runs), one H200."""
-DEEP_GPUS: tuple[str, ...] = (f"{RESULTS}/gpu_h200_2026-12-25_ships/deep_flume_dx0.02/ballast_table.csv",
-                               f"{RESULTS}/gpu_h200_2026-12-25_ships/deep_flume_dx0.014/ballast_table.csv",
-                               f"{RESULTS}/gpu_h200_2026-12-25_ships/deep_flume_dx0.01/ballast_table.csv")
-"""The GPUs' deep-flume studies the tables read: the H200's of 2026-12-25 after e305b98 (DEEP_GPU and DEEP_GPU_014
-ran batched before it, whose damping zones damped every member after the first: docs/results/SUPERSEDED.md)."""
-BATCH_CAVEAT = ("batched: the members past x = 16 m lose water level and run otherwise (float32 far along x; "
-                "tested: one ship moved 70 m heels to 30 deg where it stays upright at its own place)")
-"""What a batched ship study's summary row says (docs/validation/ballast.md, "Read the batched rows with their place")."""
-
-
-DEEP_STUDY = f"{RESULTS}/gpu_h200_2026-12-25_ships"
-DEEP_STUDY_TABLES = tuple(f"{DEEP_STUDY}/deep_flume_dx{dx}/ballast_table.csv" for dx in ("0.02", "0.014", "0.01"))
-"""The deep-flume study on one H200 after the damping-zone fix, three resolutions (batches of 12, 6, 6)."""
+DEEP_STUDY = f"{RESULTS}/gpu_h100_2026-12-25_ships"
+DEEP_GPUS: tuple[str, ...] = (f"{DEEP_STUDY}/deep_flume_dx0.02/ballast_table.csv",
+                               f"{DEEP_STUDY}/deep_flume_dx0.014/ballast_table.csv")
+"""The GPU's deep-flume studies the tables read: one H100 on 2026-12-25 after the compensated drift (0b42dc4), each
+ship alone in a process of its own. The H200's batched studies of the same day ran before it: their members far
+along x lost water level to the drift's rounding, and even the first ran without the remainder
+(docs/results/SUPERSEDED.md)."""
+BATCH_CAVEAT = ("batched before the compensated drift: the members far along x lose water level and run otherwise "
+                "(tested: one ship moved 70 m heeled to 30 deg where it stays upright at its own place)")
+"""What a ship study's summary row says when it ran batched before 0b42dc4 (none of the tables' studies now)."""
+DEEP_BATCH = f"{DEEP_STUDY}/deep_flume_dx0.02_batch12/ballast_table.csv"
+"""The same 12 ships as one batch reaching 110 m along x, after the compensated drift: the check of the fix."""
+DEEP_STUDY_TABLES = (*DEEP_GPUS, DEEP_BATCH)
+"""The deep-flume study on one H100: two resolutions of ships alone, and the batch of 12 beside them."""
 
 
 def _ship_series(run_json: str) -> dict[str, np.ndarray]:
@@ -612,7 +613,11 @@ def _ship_series(run_json: str) -> dict[str, np.ndarray]:
 
 def _ship_motion(run_json: str, row: dict) -> list[str]:
     """Heel (mean roll 15-20 s), roll amplitude (sqrt 2 times the rms about the mean, 10-20 s; none once
-    capsized) and the mean level at the first gauge (2 m from the flap, 15-20 s)."""
+    capsized) and the mean level at the first gauge (2 m from the flap, 15-20 s); "-" where the run's series
+    did not come back (the H100 batch of 12: one member's of twelve)."""
+    stem = run_json[:-len(".json")]
+    if not any(path_of(stem + ext).exists() for ext in (".csv.gz", ".csv")):
+        return ["-", "-", "-"]
     s = _ship_series(run_json)
     t, roll, level = s["t"], np.degrees(s["roll"]), s["eta_2"]
     late, last = t >= 10.0, t >= 15.0
@@ -1125,12 +1130,26 @@ def _ship_campaign_files() -> tuple[str, ...]:
 
 
 SHIP_CAMPAIGN = _ship_campaign_files()
+COMPENSATED_DRIFT = "0b42dc4"
+"""The commit from which the fluid's drift keeps its positions' remainder (``State.x_lo``): a ship run before it
+ran with each step's drift rounded to float32 (docs/validation/ballast.md)."""
+
+
+def _before_compensated_drift(source: str) -> bool:
+    """Whether a result's commit (its provenance's) came before :data:`COMPENSATED_DRIFT`."""
+    commit = (_provenance_block(source) or {}).get("commit")
+    if not commit:
+        return True
+    import subprocess
+    after = subprocess.run(["git", "-C", str(ROOT), "merge-base", "--is-ancestor", COMPENSATED_DRIFT, str(commit)],
+                           capture_output=True)
+    return after.returncode != 0
 
 
 @table("ship_deep_flume_study", *DEEP_STUDY_TABLES, *SHIP_CAMPAIGN)
 def _ship_deep_flume_study(*sources):
-    """Every deep-flume ship run, by case and H, coarse to fine: the H200's batches (with each ship's place
-    in its batch) and the CPU campaign's unbatched runs."""
+    """Every deep-flume ship run, by case and H, coarse to fine: the GPU's (alone, or a batch member with its
+    place in the batch) and the CPU campaign's, alone."""
     runs = []
     for source in sources:
         if source.endswith("ballast_table.csv"):
@@ -1138,11 +1157,13 @@ def _ship_deep_flume_study(*sources):
             members = read_csv(source)
             for k, row in enumerate(members):
                 run_json = f"{folder}/runs/case{row['case']}_H{float(row['H']):g}.json"
-                where = f"H200, member {k} of {len(members)}"
+                card = _device_words(row["device"].split(" (batch")[0]) or row["device"]
+                where = f"{card}, member {k} of {len(members)}" if "batch of" in row["device"] else f"{card}, alone"
                 runs.append((row, run_json, where))
         else:
             row = read_json(source)["row"]
-            runs.append((row, source, "CPU, alone"))
+            runs.append((row, source, "CPU, alone" + (" (before the compensated drift)"
+                                                      if _before_compensated_drift(source) else "")))
     rows = []
     for row, run_json, where in sorted(runs, key=lambda r: (int(r[0]["case"]), float(r[0]["H"]), -float(r[0]["dx"]))):
         cap = row.get("capsized_at")

@@ -128,14 +128,15 @@ def test_health_is_counted_per_member():
 
 
 def test_a_batch_far_along_x_warns():
-    # float32 positions 16 m from the origin are 1.9e-6 m apart: the deep-flume batches' members lost water
-    # level in steps at 16, 32 and 64 m (docs/validation/ballast.md); a batch that reaches there says so
+    # float32 positions 300 m from the origin are 3.1e-5 m apart, 1.5e-3 of dx = 0.02 m: past FAR_ROUNDING, the
+    # forces see positions rounded by that much; at 100 m (3.8e-4 of dx) the deep-flume ships ran clean
     b = ws.SceneBuilder(dim=2, dx=0.02)
     b.add_fluid_box((0.0, 0.0), (0.2, 0.1))
     b.add_walls(box=((0.0, 0.0), (0.2, 0.2)))
     scene = b.build()
-    with pytest.warns(UserWarning, match="float32 positions are 1.9e-06 m apart"):
-        combine([scene], offset=20.0)
+    with pytest.warns(UserWarning, match="float32 positions are 3.1e-05 m apart"):
+        combine([scene], offset=300.0)
     with warnings.catch_warnings():
         warnings.simplefilter("error")
+        combine([scene], offset=100.0)
         combine([scene] * 3)

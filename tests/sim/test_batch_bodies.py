@@ -71,9 +71,7 @@ def test_batched_ships_split_with_their_own_capsize_and_compartments():
     ships = [ws.scenes.ballast_ship(case=1, H=0.625, dx=0.04, thicken_walls=True, heel=math.radians(80), flap=False),
              ws.scenes.ballast_ship(case=2, H=0.25, dx=0.04, thicken_walls=True)]
     kw = dict(output_dt=0.025, dt=4e-4, device="cpu", progress=False)
-    # two deep flumes side by side reach 18.7 m: past FLOAT32_FAR, so the batch warns (member 0 is compared below)
-    with pytest.warns(UserWarning, match="float32 positions"):
-        both = combine(ships)
+    both = combine(ships)
     # each member its damping zone, the second its flap (the wave flumes' WaveMaker); one component moves both hulls
     assert sorted(c.factory for c in both.components) == ["DampingZone", "DampingZone", "DrivenRotation", "RigidBodies"]
     # each hull its two-sided walls (2 layers at this dx), its face planes as they were in its own scene
@@ -85,8 +83,7 @@ def test_batched_ships_split_with_their_own_capsize_and_compartments():
     hulls = next(c for c in both.components if c.factory == "RigidBodies").kwargs["bodies"]
     assert [b["name"] for b in hulls] == ["s0/hull", "s1/hull"]
     assert hulls[1]["cog"][0] == pytest.approx(ships[1].params.cog0[0] + both.batch.offsets[1])
-    with pytest.warns(UserWarning, match="float32 positions"):
-        first, second = batch.run_batch(ships, 0.25, **kw)
+    first, second = batch.run_batch(ships, 0.25, **kw)
     solo = ws.run(ships[0], 0.25, **kw)
     np.testing.assert_allclose(first.series["roll"], solo.series["roll"], rtol=0, atol=1e-5)
     assert first.capsized_at is not None and abs(first.capsized_at - solo.capsized_at) <= kw["dt"] + 1e-12

@@ -31,9 +31,12 @@ SHARED = ("dim", "dx", "h", "c0")
 """What every member of a batch shares besides its physics options: one solver, one set of kernel
 constants. Every option of :class:`warpsph.config.PhysicsOptions` must agree too, but those that
 only choose c0 (``c0``, ``v_max``, ``c0_factor``: the resolved ``c0`` is compared instead)."""
-FLOAT32_FAR = 16.0
-"""|x| (m) beyond which a batch warns: float32 positions there are 1.9e-6 m apart or more, and a step's drift
-of a few micrometres loses digits (the deep-flume ships' levels fell in steps at 16, 32 and 64 m)."""
+FAR_ROUNDING = 1.0e-3
+"""The spacing of float32 positions, as a fraction of dx, beyond which a batch warns: the forces see positions
+rounded by that much. (The drift itself keeps what float32 cannot, ``State.x_lo``: before it did, a slow
+particle's step was rounded away far from the origin, and the deep-flume ships' levels fell in steps at 16, 32
+and 64 m.) Tested on 2026-12-25: 12 ships at dx 0.02 m in one batch reaching 110 m (3.8e-4 of dx) ran as each
+alone at its own place (docs/validation/ballast.md)."""
 
 _C0_CHOICE = ("c0", "v_max", "c0_factor")
 
@@ -154,14 +157,13 @@ def combine(scenes: list[Scene], *, gap: float | None = None, offset: float | No
         hi_all = hi_s if hi_all is None else np.maximum(hi_all, hi_s)
     comps = merge_bodies(comps)
     far = max(abs(float(lo_all[0])), abs(float(hi_all[0])))
-    if far >= FLOAT32_FAR:
+    spacing = float(np.spacing(np.float32(far)))
+    if spacing > FAR_ROUNDING * first.dx:
         warnings.warn(
-            f"this batch reaches x = {far:.1f} m, where float32 positions are {np.spacing(np.float32(far)):.2g} m apart "
-            f"(against {np.spacing(np.float32(1.0)):.2g} m at 1 m): a member's place changes its run there. On "
-            "2026-12-25 one ship in the deep flume at dx 0.02 m moved 70 m along x lost 0.7 cm more water level in "
-            "5 s and heeled 28 deg instead of 1 (benchmarks/batch_offset.py), and the batched members' levels fell "
-            "in steps at x = 16, 32 and 64 m. Batch fewer members (or shorter scenes) so that the batch stays within "
-            f"{FLOAT32_FAR:g} m of the origin", stacklevel=2)
+            f"this batch reaches x = {far:.1f} m, where float32 positions are {spacing:.2g} m apart, "
+            f"{spacing / first.dx:.1e} of dx = {first.dx:g} m: the forces there see positions rounded by more than "
+            f"{FAR_ROUNDING:g} of dx (tested clean to 3.8e-4: 12 deep-flume ships at dx 0.02 m reaching 110 m). Batch "
+            "fewer members (or shorter scenes)", stacklevel=2)
     layout = BatchLayout(members=len(scenes), offsets=[float(o[0]) for o in offsets],
                          fluid_counts=[sc.n_fluid for sc in scenes], member_params=[sc.params for sc in scenes])
     return dataclasses.replace(
