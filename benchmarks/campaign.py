@@ -278,11 +278,12 @@ ISSUE25_FIRST = [
     # the sloshing tank's convergence points and SPHERIC 9's finest before the ships, which a GPU runs one per
     # process far faster than the CPU (each CPU ship is about an hour beside another job)
     "spheric9_glycerin_dx0.014_side_walls", "spheric9_oil_dx0.014_side_walls", "spheric9_water_dx0.014_side_walls",
-    "spheric10_dx0.008_side_walls", "sloshing_omega2_dx0.002", "sloshing_omega8_dx0.002", "spheric10_dx0.005_side_walls",
+    "spheric10_dx0.008_side_walls", "spheric10_dx0.005_side_walls", "sloshing_omega2_dx0.002",
+    "sloshing_omega8_dx0.002", "batch_offset_sloshing_omega2_dx0.004_compensated",
     "spheric9_glycerin_dx0.005_side_walls", "spheric9_oil_dx0.005_side_walls", "spheric9_water_dx0.005_side_walls",
-    "ship_deep_case3_H0.625_dx0.02", "ship_deep_case1_H0.5_dx0.02", "ship_deep_case3_H0.5_dx0.02",
     "tank_scheme_sweep_omega2_dx0.004", "tank_scheme_sweep_omega8_dx0.004", "ren_incident_dx0.01",
-    "ship_deep_case2_H0.5_dx0.014", "ship_deep_case2_H0.625_dx0.014", "ship_deep_case1_H0.625_dx0.014",
+    # 2026-12-25, session 4: the ships ran alone on an H100 after the compensated drift (all 12 at dx 0.02, the six
+    # at 0.014), so the CPU's remaining ships are cross-checks and follow everything else in the plan's order
 ]
 """Jobs of :func:`issue25` that start first, in this order; the others follow in the plan's order."""
 

@@ -850,6 +850,9 @@ def _spheric10_convergence(*sources):
         if d.get("side_wall_friction"):
             # the front and back walls' drag (benchmarks/spheric10.py --side-walls, from 2026-12-25)
             variant = ("" if variant == "defaults" else variant + ", ") + f"side walls {d['side_wall_friction']:.3g} 1/s"
+        if d.get("reorder_every") is not None:
+            # the same physics with the sums in another order: the run's own spread (--reorder-every)
+            variant += f"; sorted every {d['reorder_every']} steps"
         rows.append([variant, f"{d['dx']:g}", n(d["fluid"]), n(d["steps"]), f(d["wall_s"], 0),
                      failures(d["health"]["failures"]), f"{max(abs(i['dt']) for i in imp):.3f}",
                      f"{first['peak_sim'] / 1e3:.2f} ({first['peak_sim_raw'] / 1e3:.2f} raw)",
@@ -1087,7 +1090,7 @@ def _is_default(d: dict) -> bool:
     run = d.get("run")
     if isinstance(run, dict) and "liquid" in run:
         return bool(_s9_side_walls(run)) and not _s9_physics(run)
-    if d.get("side_wall_friction"):
+    if d.get("side_wall_friction") or d.get("reorder_every") is not None:
         return False
     physics = _physics_of(d)
     return not (isinstance(physics, dict) and physics)
