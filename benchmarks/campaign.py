@@ -141,7 +141,11 @@ def issue25(root: str) -> list[Job]:
                     [PY, "benchmarks/spheric10.py", "--device", "cpu", "--dx", "0.008", "--health", "count",
                      "--progress", "--out", f"{root}/spheric10", "--c0", "66.8", "--tag", "_c0_66.8"],
                     "spheric10/spheric10_dx0.008_c0_66.8.json", 6))
-    for experiment, dxs in (("ren", ((0.02, 3), (0.014, 8), (0.01, 20))), ("hadzic", ((0.0125, 12), (0.008, 41)))):
+    # the Ren box at dx 0.007 (2026-12-25, session 4): its heave's three finest (1.246, 1.162, 1.124) extrapolate to
+    # 1.09 times the measured (Richardson, order 2.2); a fourth resolution tests the estimate (about 45,000 fluid
+    # particles; an hour or more: checkpointed)
+    for experiment, dxs in (("ren", ((0.02, 3), (0.014, 8), (0.01, 20), (0.007, 60))),
+                            ("hadzic", ((0.0125, 12), (0.008, 41)))):
         out = f"{root}/{experiment}/{experiment}.json"
         for dx, est in dxs:
             jobs.append(Job(f"{experiment}_dx{_g(dx)}", experiment,

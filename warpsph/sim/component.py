@@ -11,6 +11,8 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
+import numpy as np
+
 from .state import State
 
 if TYPE_CHECKING:  # annotations only: the solver imports this module
@@ -80,3 +82,17 @@ class Component:
     def finish_result(self, result):
         """Complete the :class:`warpsph.Result` of a finished (or stopped) run with what this
         component owns (the rigid bodies set ``result.capsized_at``)."""
+
+
+def check_tank_holds_fluid(fluid_x, solid_x, what: str, hint: str) -> None:
+    """Refuse a 2D tank's side-wall drag, which acts on all the scene's fluid, when some fluid (``fluid_x``,
+    shape (n, 3) or (n, 2)) lies outside the box of the tank's own particles ``solid_x`` (m): ``what``
+    names the tank in the error, ``hint`` says what to do."""
+    pts = np.asarray(solid_x, dtype=float)[:, :2]
+    lo, hi = pts.min(axis=0), pts.max(axis=0)
+    fx = np.asarray(fluid_x, dtype=float)[:, :2]
+    outside = np.any((fx < lo) | (fx > hi), axis=1)
+    if outside.any():
+        raise ValueError(f"side_wall_friction of {what}: {int(outside.sum())} fluid particles lie outside its extent "
+                         f"{lo.round(4).tolist()}..{hi.round(4).tolist()} m (e.g. at {fx[outside][0].round(4).tolist()}); "
+                         f"the drag acts on all the scene's fluid, so the tank must hold all of it ({hint})")

@@ -7,7 +7,7 @@ import warnings
 import numpy as np
 import warp as wp
 
-from ...sim.component import Component
+from ...sim.component import Component, check_tank_holds_fluid
 from . import kernels as motion_kernels
 from .motion import HARMONIC, Motion
 
@@ -72,21 +72,10 @@ class DrivenRotation(_Driven, Component):
         self.side_wall_friction = float(side_wall_friction)
         """Drag rate of the walls across the plane on the fluid (1/s); 0: none."""
         if self.side_wall_friction:
-            self._check_holds_fluid(sc, g)
+            check_tank_holds_fluid(sc.fluid_x, sc.wall_x[g.start:g.start + g.count], f"the rotation {self.name!r}",
+                                   "a batch of such tanks is not supported: run them one by one")
             self.passes.append(f"side_wall_friction({group}: {self.side_wall_friction:.4g} 1/s)")
 
-    def _check_holds_fluid(self, scene, g):
-        """The drag acts on all the scene's fluid: refuse fluid outside the group's extent at angle 0."""
-        w = np.asarray(scene.wall_x[g.start:g.start + g.count], dtype=float)[:, :2]
-        lo, hi = w.min(axis=0), w.max(axis=0)
-        fx = np.asarray(scene.fluid_x, dtype=float)[:, :2]
-        outside = np.any((fx < lo) | (fx > hi), axis=1)
-        if outside.any():
-            raise ValueError(f"side_wall_friction of the rotation {self.name!r}: {int(outside.sum())} fluid particles "
-                             f"lie outside its wall group's extent {lo.round(4).tolist()}..{hi.round(4).tolist()} m "
-                             f"(e.g. at {fx[outside][0].round(4).tolist()}); the drag acts on all the scene's fluid, "
-                             "so the tank must hold all of it (a batch of such tanks is not supported: run them one "
-                             "by one)")
 
     def kinematics(self, state):
         s = self.solver

@@ -47,7 +47,7 @@ import warnings
 import numpy as np
 import warp as wp
 
-from ...sim.component import Component
+from ...sim.component import Component, check_tank_holds_fluid
 from . import kernels as rigid_kernels
 
 LOAD_CHUNK = 64
@@ -251,14 +251,7 @@ class RigidBodies(Component):
         c, s_ = math.cos(b["roll"]), math.sin(b["roll"])
         r = np.asarray(b["offsets"], dtype=float)[:, :2]
         pts = np.asarray(b["cog"], dtype=float) + np.stack([c * r[:, 0] - s_ * r[:, 1], s_ * r[:, 0] + c * r[:, 1]], 1)
-        lo, hi = pts.min(axis=0), pts.max(axis=0)
-        fx = np.asarray(scene.fluid_x, dtype=float)[:, :2]
-        outside = np.any((fx < lo) | (fx > hi), axis=1)
-        if outside.any():
-            raise ValueError(f"side_wall_friction of rigid body {b['name']!r}: {int(outside.sum())} fluid particles lie "
-                             f"outside its extent {lo.round(4).tolist()}..{hi.round(4).tolist()} m (e.g. at "
-                             f"{fx[outside][0].round(4).tolist()}); the drag acts on all the scene's fluid, so the body "
-                             "must hold all of it (a tank, not a hull in a sea)")
+        check_tank_holds_fluid(scene.fluid_x, pts, f"rigid body {b['name']!r}", "a tank, not a hull in a sea")
         return k, kappa
 
     @staticmethod
