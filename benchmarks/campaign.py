@@ -187,8 +187,9 @@ def issue25(root: str) -> list[Job]:
                         [PY, "benchmarks/sloshing_gpu.py", "--device", "cpu", "--dx", "0.002", "--omega", _g(w),
                          "--periods", "5", "--skip", "timing,convergence", "--budget-s", "1e9", "--no-figures",
                          "--progress", "--out", f"{root}/{slosh}"],
-                        f"{slosh}/runs/sweep_omega{_g(w)}_dx0.002.json", 12,
-                        note="the tank's defaults (wall_contact 0.01); 12 min at omega 4, longer periods cost more"))
+                        f"{slosh}/runs/sweep_omega{_g(w)}_dx0.002.json", max(12.0, 48.0 / w),
+                        note="the tank's defaults (wall_contact 0.01); 12 min at omega 4, a run's cost grows with "
+                             "its 5 periods (48 min at omega 1)"))
     # item 7 in the tank itself: the first sloshing mode of the paper's tank at rest, free, with each scheme
     # (benchmarks/waves_decay.py --case anti-roll), and the forced sweep around resonance with the wave scheme
     for variant in ("base", "wendland_h2.0_alpha0", "wendland_h2.0", "wendland_h1.5_alpha0"):
@@ -282,7 +283,9 @@ ISSUE25_FIRST = [
     # the sloshing tank's convergence points and SPHERIC 9's finest before the ships, which a GPU runs one per
     # process far faster than the CPU (each CPU ship is about an hour beside another job)
     "spheric9_glycerin_dx0.014_side_walls", "spheric9_oil_dx0.014_side_walls", "spheric9_water_dx0.014_side_walls",
-    "spheric10_dx0.008_side_walls", "spheric10_dx0.005_side_walls", "sloshing_omega2_dx0.002",
+    # the sloshing tank at omega 1, dx 0.002, alone: the GPU's batched sweep (before the compensated drift) failed
+    # 379 of its outputs there (crossed_wall, single particles on the dry end of the bottom)
+    "spheric10_dx0.008_side_walls", "sloshing_omega1_dx0.002", "spheric10_dx0.005_side_walls", "sloshing_omega2_dx0.002",
     "sloshing_omega8_dx0.002", "batch_offset_sloshing_omega2_dx0.004_compensated",
     "spheric9_glycerin_dx0.005_side_walls", "spheric9_oil_dx0.005_side_walls", "spheric9_water_dx0.005_side_walls",
     "tank_scheme_sweep_omega2_dx0.004", "tank_scheme_sweep_omega8_dx0.004", "ren_incident_dx0.01",
