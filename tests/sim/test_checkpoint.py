@@ -206,3 +206,20 @@ def test_two_sided_walls_resumed_are_identical(tmp_path):
     res = ws.resume(str(ck), t_end=0.04)
     assert_same_run(full, res)
     assert any(k.startswith("bulkhead") for k in res.series)
+
+
+def test_a_checkpoint_from_before_the_compensated_drift_resumes(dam, tmp_path):
+    # checkpoints written before State.x_lo (2026-12-25) lack it: they resume with the remainder zero, as those
+    # runs had it, and the resumed run stays within float32 rounding of the uninterrupted one
+    scene, full = dam
+    ck = tmp_path / "ck"
+    ws.run(scene, t_end=T_END / 2, output_dt=OUT, checkpoint=str(ck), checkpoint_dt=3 * OUT)
+    (path,) = ck.glob("checkpoint_*.npz")
+    with np.load(path) as data:
+        arrays = {k: data[k] for k in data.files}
+    assert np.any(arrays["state_a.x_lo"] != 0) or np.any(arrays["state_b.x_lo"] != 0)
+    old = {k: v for k, v in arrays.items() if not k.endswith(".x_lo")}
+    np.savez(path, **old)
+    res = ws.resume(str(ck), t_end=T_END)
+    assert res.stats["resumed_from"] == pytest.approx(T_END / 2)
+    np.testing.assert_allclose(res.particles["x"], full.particles["x"], rtol=0, atol=1e-5)
