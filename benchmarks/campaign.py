@@ -229,11 +229,13 @@ def issue25(root: str) -> list[Job]:
     # ... those three ran at the commit before the compensated drift (0b42dc4, from a worktree of 0e2d001: the
     # question is what the GPU's sweeps, made before it, carry); omega 2 again after it, where A1 grew by 0.7 and
     # 1.5 % at 11 and 30 m before, to see the trend go
-    jobs.append(Job("batch_offset_sloshing_omega2_dx0.004_compensated", "batch_offset",
-                    [PY, "benchmarks/batch_offset.py", "--scene", "sloshing", "--omega", "2", "--dx", "0.004",
-                     "--periods", "5", "--offsets", "0,11,30", "--out",
-                     f"{root}/batch_offset/sloshing_omega2_dx0.004_compensated.json"],
-                    "batch_offset/sloshing_omega2_dx0.004_compensated.json", 8))
+    # (and omega 8, where A1 moved by -2.5 and +5.4 %)
+    for w in (2.0, 8.0):
+        jobs.append(Job(f"batch_offset_sloshing_omega{_g(w)}_dx0.004_compensated", "batch_offset",
+                        [PY, "benchmarks/batch_offset.py", "--scene", "sloshing", "--omega", _g(w), "--dx", "0.004",
+                         "--periods", "5", "--offsets", "0,11,30", "--out",
+                         f"{root}/batch_offset/sloshing_omega{_g(w)}_dx0.004_compensated.json"],
+                        f"batch_offset/sloshing_omega{_g(w)}_dx0.004_compensated.json", 8))
     # the estimates measured (2026-12-25: dx 0.02 ran 4.5 s of its 20 in 850 s beside two other jobs), not the
     # issue's table's 22 and 61 min: the jobs of 30 min or more get checkpoints and resume across sessions
     for dx, Hs, est in ((0.02, (0.25, 0.375, 0.5, 0.625), 35), (0.014, (0.5, 0.625), 100)):
