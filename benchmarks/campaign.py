@@ -180,6 +180,15 @@ def issue25(root: str) -> list[Job]:
                              "--t-end", "31.5", "--health", "count", "--progress", "--side-walls", "--tag",
                              "_side_walls", "--out", f"{root}/spheric9"],
                             f"spheric9/spheric9_{liquid}_dx{_g(dx)}_side_walls.json", est))
+    # item 8, what is left of the glycerin's gap (10 points with the side walls' drag): the same walls' share of the
+    # flow's inertia (Im kappa_c / omega_1: 0.20 for the glycerin, 0.084 for the oil), which lowers the liquid's
+    # sloshing frequency by 1 / sqrt(1 + share) and so detunes the damper
+    for liquid in ("glycerin", "oil", "water"):
+        jobs.append(Job(f"spheric9_{liquid}_dx0.01_side_wall_inertia", "spheric9",
+                        [PY, "benchmarks/spheric9.py", "--device", "cpu", "--liquid", liquid, "--dx", "0.01",
+                         "--t-end", "31.5", "--health", "count", "--progress", "--side-walls", "--side-wall-inertia",
+                         "--tag", "_side_wall_inertia", "--out", f"{root}/spheric9"],
+                        f"spheric9/spheric9_{liquid}_dx0.01_side_wall_inertia.json", 17))
     slosh = "sloshing_dx0.002"
     omegas = [1.0 + 0.25 * k for k in range(17)] + [5.25 + 0.25 * k for k in range(19)]
     for w in omegas:

@@ -873,6 +873,9 @@ def _spheric9_convergence(*sources):
         r = read_json(source)["run"]
         side = _s9_side_walls(r)
         variant = physics_words(_s9_physics(r)) if side or _s9_physics(r) else "no side walls (before 2026-12-25)"
+        if r.get("side_wall_inertia"):
+            # the walls' share of the flow's inertia too (benchmarks/spheric9.py --side-wall-inertia)
+            variant = ("" if variant == "defaults" else variant + ", ") + f"side-wall inertia {r['side_wall_inertia']:.3g}"
         rows.append([r["liquid"], variant, f"{side:.3g}" if side else "none", f"{r['dx']:g}", n(r["fluid_particles"]),
                      n(r["steps"]), f(r["wall_seconds"], 0), _device_of(source, r.get("device")),
                      failures((r.get("health") or {}).get("failures")),
@@ -1089,7 +1092,7 @@ def _is_default(d: dict) -> bool:
     the default since 2026-12-25; SPHERIC 10: and its side walls off, its default)."""
     run = d.get("run")
     if isinstance(run, dict) and "liquid" in run:
-        return bool(_s9_side_walls(run)) and not _s9_physics(run)
+        return bool(_s9_side_walls(run)) and not _s9_physics(run) and not run.get("side_wall_inertia")
     if d.get("side_wall_friction") or d.get("reorder_every") is not None:
         return False
     physics = _physics_of(d)

@@ -61,6 +61,9 @@ def main(argv=None):
                    help="the two walls across the plane (0.062 m apart) drag the liquid (the scene's default since "
                         "2026-12-25: warpsph.cases.tuned_tank.scene.side_wall_rate); each row records the rate, "
                         "side_wall_friction (1/s, 0 with --no-side-walls)")
+    p.add_argument("--side-wall-inertia", action="store_true",
+                   help="with the side walls, their share of the flow's inertia too (Im kappa_c / omega_1: "
+                        "warpsph.cases.tuned_tank.scene.side_wall_inertia_share; recorded as side_wall_inertia)")
     add_checkpoint_arguments(p, every=CHECKPOINT_EVERY, output_dt="--output-dt", runs="DIR/<liquid>_dx<dx><tag>")
     config.add_physics_arguments(p)
     a = p.parse_args(argv)
@@ -68,7 +71,8 @@ def main(argv=None):
     dxs = [float(v) for v in a.dx.split(",") if v.strip()]
     liquids = [v.strip() for v in a.liquid.split(",") if v.strip()]
     # every scene is built (and so checked: record length, viscous step) before the first run
-    scenes = {(liq, dx): tuned_tank_spheric_tc9(liq, dx, t_end=a.t_end, side_walls=a.side_walls, **physics)
+    scenes = {(liq, dx): tuned_tank_spheric_tc9(liq, dx, t_end=a.t_end, side_walls=a.side_walls,
+                                                side_wall_inertia=a.side_wall_inertia, **physics)
               for liq in liquids for dx in dxs}
     if a.out:
         os.makedirs(a.out, exist_ok=True)
@@ -114,7 +118,8 @@ def main(argv=None):
                    health_failures=res.stats.get("health_failures"), health=res.stats.get("health"),
                    particles_lost=res.stats.get("particles_lost"),
                    health_mode=a.health, tag=a.tag, device=res.stats["device"], physics=physics,
-                   side_wall_friction=scene.params.side_wall_friction)
+                   side_wall_friction=scene.params.side_wall_friction,
+                   side_wall_inertia=scene.params.side_wall_inertia)
         rows.append(row)
         sys.stderr.write(f"{liq:9s} {dx:7.4f} {row['fluid_particles']:6d} {row['steps']:8d} {row['amplitude_deg']:8.2f} "
                          f"{row['amplitude_measured_deg']:8.2f} {row['reduction']:6.3f} {row['reduction_measured']:8.3f} "

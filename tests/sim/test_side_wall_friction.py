@@ -19,22 +19,24 @@ from warpsph.scene import SceneBuilder
 R, DX, OMEGA0 = 0.1, 0.01, 1.0
 
 
-def disc_in_tank(kappa: float, inertia: float):
+def disc_in_tank(kappa: float, inertia: float, share: float = 0.0):
     b = SceneBuilder(dim=2, dx=DX, gravity=0.0, c0=10.0, mu=0.0, alpha=0.0)
     b.add_fluid_box((-R, -R), (R, R), where=lambda p: np.hypot(p[:, 0], p[:, 1]) < R - 0.5 * DX)
     theta = np.linspace(0.0, 2.0 * math.pi, 65)
     circle = np.stack([R * np.cos(theta), R * np.sin(theta)], axis=1)
     b.add_rigid_body(name="tank", polylines=[circle], thickness=3 * DX, mass=1.0, inertia=inertia,
-                     cog=(0.0, 0.0), pin=(0.0, 0.0), displace=False, side_wall_friction=kappa)
+                     cog=(0.0, 0.0), pin=(0.0, 0.0), displace=False, side_wall_friction=kappa,
+                     side_wall_inertia=share)
     return b.build()
 
 
-def spinning_disc(kappa: float, inertia_ratio: float = 1.0):
+def spinning_disc(kappa: float, inertia_ratio: float = 1.0, share: float = 0.0):
     """The scene (the fluid turning at OMEGA0 about the pin, the tank's inertia ``inertia_ratio`` times
-    the fluid's) and the fluid's moment of inertia (kg m^2 per metre)."""
+    the fluid's, the side walls' share ``share`` of the flow's inertia) and the fluid's moment of inertia
+    (kg m^2 per metre)."""
     probe = disc_in_tank(kappa, 1.0)
     i_fluid = float((probe.fluid_mass * (probe.fluid_x[:, :2] ** 2).sum(axis=1)).sum())
-    scene = disc_in_tank(kappa, inertia_ratio * i_fluid)
+    scene = disc_in_tank(kappa, inertia_ratio * i_fluid, share)
     v = np.zeros_like(scene.fluid_x)
     v[:, 0], v[:, 1] = -OMEGA0 * scene.fluid_x[:, 1], OMEGA0 * scene.fluid_x[:, 0]
     return scene.replace(fluid_v=v), i_fluid
@@ -78,6 +80,30 @@ def test_the_tank_spins_up_and_angular_momentum_is_kept(inertia_ratio):
     assert s == pytest.approx(OMEGA0 * math.exp(-rate * t), rel=0.02)
     assert l == pytest.approx(l0, rel=2e-3)
     assert w == pytest.approx((OMEGA0 - s) / (1.0 + inertia_ratio), rel=0.02)
+
+
+@pytest.mark.parametrize("share", [0.25, 1.0])
+def test_the_walls_share_of_the_inertia_slows_the_spin_up_and_keeps_angular_momentum(share):
+    # (1 + m_a) d(w_f - w_t)/dt = -kappa (w_f - w_t) - m_a ... for fluid and tank together: the relative spin
+    # decays at kappa (1 + r) / (1 + m_a (1 + r)), r = I_f / I_t, and the two keep their angular momentum
+    kappa, ratio = 4.0, 1.0
+    scene, _ = spinning_disc(kappa, ratio, share)
+    st = Stepper(scene)
+    _, _, l0 = spin(st)
+    while st.t < 0.25:
+        st.step(50)
+    w, s, l = spin(st)
+    rate = kappa * (1.0 + 1.0 / ratio) / (1.0 + share * (1.0 + 1.0 / ratio))
+    assert s == pytest.approx(OMEGA0 * math.exp(-rate * st.t), rel=0.02)
+    assert l == pytest.approx(l0, rel=2e-3)
+    assert w == pytest.approx((OMEGA0 - s) / (1.0 + ratio), rel=0.02)
+
+
+def test_the_inertia_share_of_the_side_walls_needs_their_friction():
+    b = SceneBuilder(dim=2, dx=DX)
+    with pytest.raises(ValueError, match="side_wall_inertia"):
+        b.add_rigid_body(name="t", polylines=[np.array([(0, 0), (1, 0), (1, 1), (0, 0)])], thickness=DX, mass=1.0,
+                         inertia=1.0, cog=(0.5, 0.5), side_wall_inertia=0.2)
 
 
 def test_without_it_the_round_tank_stays_at_rest():

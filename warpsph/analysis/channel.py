@@ -10,8 +10,8 @@ mean velocity, -kappa_c u_mean (Womersley's solution for plates):
     z = (b / 2) sqrt(i omega / nu),   F = 1 - tanh(z) / z,   kappa_c = i omega (1 / F - 1).
 
 Its real part is the rate (1/s) at which the walls take the flow's energy; the imaginary part
-(the walls' share in the fluid's inertia) shifts the sloshing frequency slightly and is not
-modelled. Limits: thin layers give Re kappa_c = (2 / b) sqrt(nu omega / 2), thick ones the
+over omega is the walls' share in the flow's inertia (the liquid their layers hold back), which
+lowers the sloshing frequency by a factor 1 / sqrt(1 + Im kappa_c / omega). Limits: thin layers give Re kappa_c = (2 / b) sqrt(nu omega / 2), thick ones the
 Hele-Shaw value 12 nu / b^2.
 """
 
@@ -38,3 +38,9 @@ def side_wall_friction(width: float, nu: float, omega: float) -> complex:
 def side_wall_friction_rate(width: float, nu: float, omega: float) -> float:
     """Re kappa_c (1/s): the side walls' friction as a linear drag on the section's flow."""
     return side_wall_friction(width, nu, omega).real
+
+
+def side_wall_inertia(width: float, nu: float, omega: float) -> float:
+    """Im kappa_c / omega: the side walls' share in the section's flow inertia (dimensionless; 0.012 for
+    water, 0.20 for glycerin in SPHERIC 9's tank at its first mode)."""
+    return side_wall_friction(width, nu, omega).imag / omega

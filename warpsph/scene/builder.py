@@ -217,7 +217,7 @@ class SceneBuilder:
     def add_rigid_body(self, *, name: str, polylines, thickness, mass: float, inertia: float, cog,
                        dofs=("x", "y", "roll"), side="right", roll: float = 0.0, displace: bool = True,
                        primary: bool = False, pin=None, loads=(), release_time: float = 0.0, two_sided=False,
-                       side_wall_friction: float = 0.0):
+                       side_wall_friction: float = 0.0, side_wall_inertia: float = 0.0):
         """A free rigid body of wall particles (2D), moving under gravity and the fluid's load.
 
         ``polylines``: each the wet face of a body wall ``thickness`` deep (one value or one per
@@ -255,7 +255,11 @@ class SceneBuilder:
         (force and moment). It acts on all the scene's fluid, so the body must hold all of it (a
         tank, not a hull in a sea; refused otherwise when the solver starts), and one body at most
         has it. :func:`warpsph.analysis.channel.side_wall_friction_rate` gives kappa for a width,
-        a viscosity and the sloshing frequency.
+        a viscosity and the sloshing frequency. ``side_wall_inertia`` (default 0): the same walls' share
+        of the flow's inertia, m_a = Im kappa_c / omega (:func:`warpsph.analysis.channel.side_wall_inertia`):
+        the liquid held back in their Stokes layers makes the relative flow heavier,
+        (1 + m_a) (dv/dt - a_body(x)) = (the forces' acceleration - a_body(x)) - kappa (v - v_body(x)),
+        with a_body the body's rigid acceleration at x of the step before; the body takes this reaction too.
         """
         if self.dim != 2:
             raise ValueError("rigid bodies are 2D only (sway, heave, roll)")
@@ -263,6 +267,13 @@ class SceneBuilder:
                                                         and math.isfinite(side_wall_friction) and side_wall_friction >= 0):
             raise ValueError(f"side_wall_friction={side_wall_friction!r} of rigid body {name!r} must be a rate >= 0 "
                              "in 1/s (0: no side walls; warpsph.analysis.channel.side_wall_friction_rate gives it)")
+        if isinstance(side_wall_inertia, bool) or not (isinstance(side_wall_inertia, (int, float))
+                                                       and math.isfinite(side_wall_inertia) and side_wall_inertia >= 0):
+            raise ValueError(f"side_wall_inertia={side_wall_inertia!r} of rigid body {name!r} must be a share >= 0 of the "
+                             "flow's inertia (0: none; warpsph.analysis.channel.side_wall_inertia gives it)")
+        if side_wall_inertia > 0 and not side_wall_friction > 0:
+            raise ValueError(f"side_wall_inertia={side_wall_inertia} of rigid body {name!r} without side_wall_friction: "
+                             "the two are the real and imaginary parts of one friction; give both")
         if side_wall_friction > 0 and any(b.get("side_wall_friction") for b in self.bodies):
             raise ValueError(f"side_wall_friction of rigid body {name!r}: another body has side-wall friction already; "
                              "it acts on all the scene's fluid, so one body at most may have it")
@@ -311,6 +322,8 @@ class SceneBuilder:
             body["release_time"] = float(release_time)
         if side_wall_friction > 0:
             body["side_wall_friction"] = float(side_wall_friction)
+        if side_wall_inertia > 0:
+            body["side_wall_inertia"] = float(side_wall_inertia)
         self.bodies.append(body)
         return self
 

@@ -27,7 +27,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ...analysis.channel import side_wall_friction_rate
+from ...analysis.channel import side_wall_friction_rate, side_wall_inertia as channel_inertia
 from ...features.rigid import loads as body_loads
 from ...features.rigid.without_fluid import integrate
 from ...references import data_path
@@ -98,6 +98,8 @@ class TunedTankParams(CaseParams):
     """0.125 h^2 rho / mu (s): the viscous limit of the time step."""
     side_wall_friction: float = 0.0
     """The drag of the walls across the plane on the liquid (1/s; 0: left out, ``side_walls=False``)."""
+    side_wall_inertia: float = 0.0
+    """The same walls' share of the liquid's flow inertia (Im kappa_c / omega_1; 0: not modelled)."""
 
 
 def record_path() -> str:
@@ -158,9 +160,19 @@ def side_wall_rate(liquid: str, *, fill: float = FILL, g: float = 9.81, rho: flo
     return side_wall_friction_rate(WIDTH, mu / rho, first_mode_frequency(fill, g))
 
 
+def side_wall_inertia_share(liquid: str, *, fill: float = FILL, g: float = 9.81, rho: float | None = None,
+                            mu: float | None = None) -> float:
+    """The same walls' share of the liquid's flow inertia at the first mode (Im kappa_c / omega_1,
+    :func:`warpsph.analysis.channel.side_wall_inertia`): 0.012 for water, 0.084 for the oil, 0.20 for the
+    glycerin."""
+    rho0, mu0 = LIQUIDS[liquid]
+    rho, mu = rho0 if rho is None else rho, mu0 if mu is None else mu
+    return channel_inertia(WIDTH, mu / rho, first_mode_frequency(fill, g))
+
+
 def tank_builder(liquid: str | None, dx: float, *, fill: float = FILL, friction_smoothing: float = 1.0e-3,
                  max_roll: float = math.radians(30.0), path: str | None = None, side_walls: bool = True,
-                 **physics) -> SceneBuilder:
+                 side_wall_inertia: bool = False, **physics) -> SceneBuilder:
     """The builder of the tank with its liquid (``liquid`` None: no fluid; its bodies are then the
     mechanics alone, :func:`empty_tank_roll`). ``side_walls``: the liquid feels the two walls across
     the plane (:func:`side_wall_rate`)."""
@@ -180,13 +192,17 @@ def tank_builder(liquid: str | None, dx: float, *, fill: float = FILL, friction_
     pin = (0.5 * LENGTH, AXIS_HEIGHT)
     # G on the axis: the structure's weight is the restoring load -g S_G sin(theta), its inertia I0
     # about the axis; the mass of a pinned body acts only through its weight at G (here on the pin)
-    kappa = 0.0
+    kappa = share = 0.0
     if side_walls and liquid is not None:
         kappa = side_wall_rate(liquid, fill=fill, g=g, rho=float(b.physics.rho0), mu=float(b.physics.mu))
+        if side_wall_inertia:
+            share = side_wall_inertia_share(liquid, fill=fill, g=g, rho=float(b.physics.rho0), mu=float(b.physics.mu))
+    elif side_wall_inertia:
+        raise ValueError("side_wall_inertia=True needs side_walls=True (the two are one friction's two parts)")
     b.add_rigid_body(name="tank", polylines=[_outline(LENGTH, HEIGHT)], thickness=b.wall_layers * dx,
                      mass=1.0 / WIDTH, inertia=I0 / WIDTH, cog=pin, pin=pin, displace=False, primary=True,
                      loads=structure_loads(friction_smoothing=friction_smoothing, path=path, g=g),
-                     side_wall_friction=kappa)
+                     side_wall_friction=kappa, side_wall_inertia=share)
     b.width = WIDTH
     b.name = "tuned_tank_spheric_tc9"
     return b
@@ -195,7 +211,7 @@ def tank_builder(liquid: str | None, dx: float, *, fill: float = FILL, friction_
 def tuned_tank_spheric_tc9(liquid: str | None = "water", dx: float = 0.01, *, t_end: float = 31.5,
                            fill: float = FILL, friction_smoothing: float = 1.0e-3, max_roll: float = math.radians(30.0),
                            max_steps: int = 10_000_000, cfl: float = 0.25, path: str | None = None,
-                           side_walls: bool = True, **physics) -> Scene:
+                           side_walls: bool = True, side_wall_inertia: bool = False, **physics) -> Scene:
     """SPHERIC 9: the tank 0.900 x 0.508 m, ``fill`` (m) of ``liquid`` ("water", "oil", "glycerin"),
     rolling freely about the axis 0.470 m above its bottom under the moving mass of the record.
 
@@ -209,6 +225,8 @@ def tuned_tank_spheric_tc9(liquid: str | None = "water", dx: float = 0.01, *, t_
     (``params.side_wall_friction``). Measured on 2026-12-25 (docs/validation/experiments.md, SPHERIC 9):
     they take the glycerin's roll reduction from 76 % to 64 % (measured 54 %), the oil's from 67.6 %
     to 66.8 % (66.8 %), and leave the water's within half a point; False: the 2D section alone.
+    ``side_wall_inertia`` (default False): the walls' share of the flow's inertia too
+    (:func:`side_wall_inertia_share`, ``params.side_wall_inertia``; docs/validation/experiments.md).
     ``physics`` goes to :class:`warpsph.SceneBuilder` (rho0 and mu default to the liquid's).
     ``liquid=None`` (the empty tank) has no fluid to simulate: :func:`empty_tank_roll` integrates
     its mechanics by the same kernels.
@@ -234,7 +252,7 @@ def tuned_tank_spheric_tc9(liquid: str | None = "water", dx: float = 0.01, *, t_
         raise ValueError(f"t_end={t_end:g} s is past the end of the moving mass's record ({end:g} s): after it the "
                          f"mass would stand still; give t_end <= {end:g}")
     b = tank_builder(liquid, dx, fill=fill, friction_smoothing=friction_smoothing, max_roll=max_roll, path=path,
-                     side_walls=side_walls, **physics)
+                     side_walls=side_walls, side_wall_inertia=side_wall_inertia, **physics)
     scene = b.build()
     rho, mu = float(b.physics.rho0), float(b.physics.mu)
     acoustic = cfl * scene.h / scene.c0
@@ -255,7 +273,8 @@ def tuned_tank_spheric_tc9(liquid: str | None = "water", dx: float = 0.01, *, t_
         liquid=liquid, rho=rho, mu=mu, length=LENGTH, height=HEIGHT, width=WIDTH, fill=float(fill),
         pin=(float(pin[0]), float(pin[1])), inertia=I0, restoring=-g * S_G, damping=B, friction=K_DF,
         friction_smoothing=float(friction_smoothing), moving_mass=MASS, t_end=float(t_end), acoustic_dt=acoustic,
-        viscous_dt=viscous, side_wall_friction=float(b.bodies[0].get("side_wall_friction", 0.0)))
+        viscous_dt=viscous, side_wall_friction=float(b.bodies[0].get("side_wall_friction", 0.0)),
+        side_wall_inertia=float(b.bodies[0].get("side_wall_inertia", 0.0)))
     return scene.replace(domain=(lo, hi), params=params)
 
 

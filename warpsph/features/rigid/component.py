@@ -168,7 +168,8 @@ class RigidBodies(Component):
         """Number of particles of each body, shape (bodies,)."""
         self.max_chunks = max(1, int(math.ceil(max(count) / LOAD_CHUNK)))
         self.side_walls = self.side_wall_body(bodies, sc)
-        """(body index, kappa in 1/s) of the body whose side walls drag the fluid, or None."""
+        """(body index, kappa in 1/s, the walls' share of the flow's inertia) of the body whose side walls
+        drag the fluid, or None."""
         self.fluid_chunks = int(math.ceil(m.n_fluid / LOAD_CHUNK)) if self.side_walls else 0
         # a body's slots: its particles' chunks, then (side-wall friction) the fluid's reaction chunks
         self.stride = self.max_chunks + self.fluid_chunks
@@ -222,7 +223,9 @@ class RigidBodies(Component):
         self.primary = next(iter(self.primaries.values()), None)
         self.passes = ["rigid_bodies(" + ", ".join(self.names) + ")"] + (["wall_contact"] if self.has_contact else [])
         if self.side_walls:
-            self.passes.append(f"side_wall_friction({self.names[self.side_walls[0]]}: {self.side_walls[1]:.4g} 1/s)")
+            k, kappa, share = self.side_walls
+            self.passes.append(f"side_wall_friction({self.names[k]}: {kappa:.4g} 1/s"
+                               + (f", inertia {share:.4g}" if share else "") + ")")
         self.extra = None
         """The pins' and external loads' device side (:class:`BodyLoads`), None when no body has any."""
         if any(b.get("pin") is not None or b.get("loads") for b in bodies):
@@ -237,8 +240,8 @@ class RigidBodies(Component):
 
     @staticmethod
     def side_wall_body(bodies: list[dict], scene) -> tuple[int, float] | None:
-        """(index, kappa) of the body with side-wall friction, None if none; refuses two such bodies
-        and fluid that the body does not hold (the drag acts on all the scene's fluid)."""
+        """(index, kappa, inertia share) of the body with side-wall friction, None if none; refuses two
+        such bodies and fluid that the body does not hold (the drag acts on all the scene's fluid)."""
         found = [(k, float(b["side_wall_friction"])) for k, b in enumerate(bodies) if b.get("side_wall_friction")]
         if not found:
             return None
@@ -252,7 +255,7 @@ class RigidBodies(Component):
         r = np.asarray(b["offsets"], dtype=float)[:, :2]
         pts = np.asarray(b["cog"], dtype=float) + np.stack([c * r[:, 0] - s_ * r[:, 1], s_ * r[:, 0] + c * r[:, 1]], 1)
         check_tank_holds_fluid(scene.fluid_x, pts, f"rigid body {b['name']!r}", "a tank, not a hull in a sea")
-        return k, kappa
+        return k, kappa, float(b.get("side_wall_inertia", 0.0))
 
     @staticmethod
     def needs_contact(owner: np.ndarray) -> bool:
@@ -305,10 +308,11 @@ class RigidBodies(Component):
                      [s.wall_force, state.x, s.model.n_fluid, self.wall_index, self.body_start, self.body_count,
                       state.body_q, LOAD_CHUNK, self.stride, self.partial])
         if self.side_walls:
-            k, kappa = self.side_walls
+            k, kappa, share = self.side_walls
             self._launch(rigid_kernels.drag_by_side_walls, self.fluid_chunks,
-                         [state.x, s.v_eval, s.model.mass, s.model.n_fluid, k, wp.float64(kappa), state.body_q,
-                          self.qd_pred, LOAD_CHUNK, k * self.stride + self.max_chunks, state.a, self.partial])
+                         [state.x, s.v_eval, s.model.mass, s.model.n_fluid, k, wp.float64(kappa), wp.float64(share),
+                          state.body_q, self.qd_pred, self.qdd, LOAD_CHUNK, k * self.stride + self.max_chunks, state.a,
+                          self.partial])
         if self.extra is None:
             self._launch(rigid_kernels.body_accelerations, self.n_bodies,
                          [self.partial, self.stride, self.mass, self.inertia, self.free,

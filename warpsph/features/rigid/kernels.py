@@ -138,31 +138,50 @@ def drag_by_side_walls(
     n_fluid: int,
     b: int,
     kappa: wp.float64,
+    share: wp.float64,
     q: wp.array(dtype=wp.vec3d),
     qd: wp.array(dtype=wp.vec3d),
+    qdd: wp.array(dtype=wp.vec3d),
     chunk: int,
     first_slot: int,
     a: wp.array(dtype=wp.vec3),
     partial: wp.array(dtype=wp.vec3d),
 ):
     """The walls beside body b's 2D section drag one chunk of fluid particles, in particle order:
-    a -= kappa (v - v_b(x)), with v_b the body's rigid velocity at x; the reaction (F_x, F_y, J
-    about the frame's origin) goes to the chunk's slot ``first_slot + chunk index`` of ``partial``,
-    summed with the body's wall-particle chunks in a fixed order."""
+    a -= kappa (v - v_b(x)), with v_b the body's rigid velocity at x; with their share of the flow's
+    inertia m_a = ``share`` > 0, a = (a - kappa (v - v_b) + m_a a_b(x)) / (1 + m_a) instead, a_b the
+    body's rigid acceleration at x from ``qdd`` (the step before's). The reaction (F_x, F_y, J about
+    the frame's origin) goes to the chunk's slot ``first_slot + chunk index`` of ``partial``, summed
+    with the body's wall-particle chunks in a fixed order."""
     c = wp.tid()
     lo = c * chunk
     hi = wp.min(lo + chunk, n_fluid)
     qb = q[b]
     vb = qd[b]
+    ab = qdd[b]
+    one = wp.float64(1.0)
     acc = wp.vec3d(wp.float64(0.0), wp.float64(0.0), wp.float64(0.0))
     for i in range(lo, hi):
         rx = wp.float64(x[i][0]) - qb[0]
         ry = wp.float64(x[i][1]) - qb[1]
         dvx = wp.float64(v_eval[i][0]) - (vb[0] - vb[2] * ry)
         dvy = wp.float64(v_eval[i][1]) - (vb[1] + vb[2] * rx)
-        a[i] = a[i] - wp.vec3(float(kappa * dvx), float(kappa * dvy), 0.0)
-        m = wp.float64(mass[i]) * kappa
-        acc = acc + wp.vec3d(m * dvx, m * dvy, m * (rx * dvy - ry * dvx))
+        if share > wp.float64(0.0):
+            ax = wp.float64(a[i][0])
+            ay = wp.float64(a[i][1])
+            abx = ab[0] - ab[2] * ry - vb[2] * vb[2] * rx
+            aby = ab[1] + ab[2] * rx - vb[2] * vb[2] * ry
+            nx = (ax - kappa * dvx + share * abx) / (one + share)
+            ny = (ay - kappa * dvy + share * aby) / (one + share)
+            a[i] = wp.vec3(float(nx), float(ny), a[i][2])
+            m = wp.float64(mass[i])
+            fx = m * (ax - nx)
+            fy = m * (ay - ny)
+            acc = acc + wp.vec3d(fx, fy, rx * fy - ry * fx)
+        else:
+            a[i] = a[i] - wp.vec3(float(kappa * dvx), float(kappa * dvy), 0.0)
+            m = wp.float64(mass[i]) * kappa
+            acc = acc + wp.vec3d(m * dvx, m * dvy, m * (rx * dvy - ry * dvx))
     partial[first_slot + c] = acc
 
 
