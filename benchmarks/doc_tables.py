@@ -1141,15 +1141,27 @@ COMPENSATED_DRIFT = "0b42dc4"
 ran with each step's drift rounded to float32 (docs/validation/ballast.md)."""
 
 
-def _before_compensated_drift(source: str) -> bool:
-    """Whether a result's commit (its provenance's) came before :data:`COMPENSATED_DRIFT`."""
-    commit = (_provenance_block(source) or {}).get("commit")
+def _commit_before_compensated_drift(commit: str | None) -> bool:
+    """Whether ``commit`` came before :data:`COMPENSATED_DRIFT` (no commit: before)."""
     if not commit:
         return True
     import subprocess
     after = subprocess.run(["git", "-C", str(ROOT), "merge-base", "--is-ancestor", COMPENSATED_DRIFT, str(commit)],
                            capture_output=True)
     return after.returncode != 0
+
+
+def _drift_words(source: str) -> str:
+    """How a ship run's drift was: "" (compensated throughout), " (before the compensated drift)", or, for a
+    run resumed from a checkpoint across the change, from when it was compensated."""
+    prov = _provenance_block(source) or {}
+    ck = prov.get("checkpoint") or {}
+    started = (ck.get("started") or {}).get("commit")
+    if _commit_before_compensated_drift(prov.get("commit")):
+        return " (before the compensated drift)"
+    if started and _commit_before_compensated_drift(started):
+        return f" (the compensated drift from t = {float(ck.get('resumed_from') or 0):g} s)"
+    return ""
 
 
 @table("ship_deep_flume_study", *DEEP_STUDY_TABLES, *SHIP_CAMPAIGN)
@@ -1168,8 +1180,7 @@ def _ship_deep_flume_study(*sources):
                 runs.append((row, run_json, where))
         else:
             row = read_json(source)["row"]
-            runs.append((row, source, "CPU, alone" + (" (before the compensated drift)"
-                                                      if _before_compensated_drift(source) else "")))
+            runs.append((row, source, "CPU, alone" + _drift_words(source)))
     rows = []
     for row, run_json, where in sorted(runs, key=lambda r: (int(r[0]["case"]), float(r[0]["H"]), -float(r[0]["dx"]))):
         cap = row.get("capsized_at")
