@@ -627,6 +627,25 @@ def _ship_motion(run_json: str, row: dict) -> list[str]:
 
 
 BATCH_OFFSET = f"{RESULTS}/batch_offset_cpu_2026-12-25/offsets_dx0.02.json"
+SLOSHING_PLACE = tuple(f"{RESULTS}/convergence_cpu/batch_offset/sloshing_omega{w}_dx0.004{tag}.json"
+                       for w in ("2", "4", "8") for tag in ("", "_compensated")
+                       if path_of(f"{RESULTS}/convergence_cpu/batch_offset/sloshing_omega{w}_dx0.004{tag}.json").exists())
+"""The sloshing tank alone at x offsets (benchmarks/batch_offset.py --scene sloshing), before the compensated
+drift (run from a worktree of 0e2d001) and after it."""
+
+
+@table("sloshing_place", *SLOSHING_PLACE)
+def _sloshing_place(*sources):
+    rows = []
+    for source in sources:
+        d = read_json(source)
+        drift = "compensated" if source.endswith("_compensated.json") else "plain (before 0b42dc4)"
+        for r in d["rows"]:
+            rows.append([f"{d['omega']:g}", drift, f"{r['offset']:g}", f"{r['float32_spacing']:.2g}",
+                         f(r["A1"], 4), f(r["alpha1_deg"], 2), n(r["steps"]),
+                         _failed_total((r.get("health") or {}).get("failures"))])
+    return md(["omega (rad/s)", "drift", "x offset (m)", "float32 spacing at its far end (m)", "A1 (N m)",
+               "alpha1 (deg)", "steps", "failed outputs"], rows)
 
 
 @table("batch_offset", BATCH_OFFSET)
