@@ -226,7 +226,8 @@ def tuned_tank_spheric_tc9(liquid: str | None = "water", dx: float = 0.01, *, t_
     they take the glycerin's roll reduction from 76 % to 64 % (measured 54 %), the oil's from 67.6 %
     to 66.8 % (66.8 %), and leave the water's within half a point; False: the 2D section alone.
     ``side_wall_inertia`` (default False): the walls' share of the flow's inertia too
-    (:func:`side_wall_inertia_share`, ``params.side_wall_inertia``; docs/validation/experiments.md).
+    (:func:`side_wall_inertia_share`, ``params.side_wall_inertia``). Measured on 2026-12-25: it takes the
+    glycerin's reduction from 64.1 % to 65.6 %, away from the measured 54 % (docs/validation/experiments.md).
     ``physics`` goes to :class:`warpsph.SceneBuilder` (rho0 and mu default to the liquid's).
     ``liquid=None`` (the empty tank) has no fluid to simulate: :func:`empty_tank_roll` integrates
     its mechanics by the same kernels.
